@@ -14,7 +14,7 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets SerialPort Test PrintSupport)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets SerialPort Test PrintSupport Svg)
 find_package(QCustomPlotQt6 REQUIRED)
 qt_standard_project_setup()
 

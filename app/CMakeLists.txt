@@ -14,3 +14,23 @@ if(docs_sources AND TARGET positioner_plots)
   target_include_directories(positioner-docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/docs-tool)
   target_link_libraries(positioner-docs PRIVATE positioner_plots positioner_devices positioner_warnings)
 endif()
+
+# The live session: the control loop on its worker thread over a Rig (design.md §2).
+file(GLOB session_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp)
+if(session_sources)
+  add_library(positioner_session STATIC ${session_sources} session/session.h)
+  target_include_directories(positioner_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/session)
+  target_link_libraries(positioner_session PUBLIC positioner_devices Qt6::Core PRIVATE positioner_warnings)
+endif()
+
+# The operator and experiment GUI: panels and windows in a library the gui tests drive.
+file(GLOB studio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.h)
+list(FILTER studio_sources EXCLUDE REGEX ".*/main\\.cpp$")
+if(studio_sources AND TARGET positioner_session AND TARGET positioner_plots)
+  add_library(positioner_studio_lib STATIC ${studio_sources})
+  target_include_directories(positioner_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+  target_link_libraries(positioner_studio_lib PUBLIC positioner_session positioner_plots
+                        positioner_devices Qt6::Widgets Qt6::Svg PRIVATE positioner_warnings)
+  qt_add_executable(positioner-studio studio/main.cpp)
+  target_link_libraries(positioner-studio PRIVATE positioner_studio_lib positioner_warnings)
+endif()

@@ -1,8 +1,6 @@
 # I/O: presets from resources/, logs to files; later the rigs and their serial devices.
-add_library(positioner_devices STATIC
-  presets.h presets.cpp
-  csv_log.h csv_log.cpp
-)
+file(GLOB device_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+add_library(positioner_devices STATIC ${device_sources})
 qt_add_resources(positioner_devices "presets"
   PREFIX "/presets"
   BASE "${PROJECT_SOURCE_DIR}/resources"

@@ -1,0 +1,47 @@
+#pragma once
+// The one interface every rig implements (design.md §2, §6): the simulated rig and the serial
+// rig look the same to the control loop. A rig is used from one thread, the loop's.
+#include <optional>
+#include <string>
+
+namespace ps {
+
+struct RigReading {
+  double thetaMeasDeg = 0.0;   // output-shaft angle as measured (encoder)
+  double omegaMeasDegS = 0.0;  // finite-difference velocity of the measured angle
+  // Ground truth where the rig knows it (the simulation); NaN on hardware.
+  double thetaTrueDeg = 0.0;
+  double driveCurrentA = 0.0;  // the current the drive reports (sim: the last command, saturated)
+};
+
+enum class RigState { kDisconnected, kDisabled, kEnabled, kFaulted };
+
+[[nodiscard]] std::string rigStateName(RigState state);
+
+class Rig {
+ public:
+  virtual ~Rig() = default;
+  [[nodiscard]] virtual std::string name() const = 0;  // "simulated (paper-rig)", "serial …"
+
+  // Opens the devices; an error message on failure (then the state stays kDisconnected).
+  [[nodiscard]] virtual std::string connect() = 0;
+  virtual void disconnect() = 0;
+
+  // Motor on / off. enable() refuses (returns a message) while faulted or disconnected.
+  [[nodiscard]] virtual std::string enable() = 0;
+  virtual void disable() = 0;  // safe stop: current to zero, motor off; never fails
+
+  // One measurement per control period. nullopt when the rig could not read (it then faults).
+  [[nodiscard]] virtual std::optional<RigReading> read() = 0;
+  // The drive current (controller output plus gravity compensation) held for the next period.
+  // Saturated at i_max by the rig; ignored unless enabled (a disabled motor carries no current).
+  virtual void commandCurrent(double currentA) = 0;
+
+  [[nodiscard]] virtual RigState state() const = 0;
+  // Why the rig faulted, in words an operator understands; empty unless kFaulted.
+  [[nodiscard]] virtual std::string faultText() const = 0;
+  // Clears a latched fault (the rig returns to kDisabled) when the cause is gone.
+  [[nodiscard]] virtual std::string clearFault() = 0;
+};
+
+}  // namespace ps
