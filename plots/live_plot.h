@@ -56,8 +56,4 @@ class LivePlot : public QWidget {
   std::unique_ptr<Private> d;
 };
 
-// Writes a plot as PNG, PDF or SVG by the file's suffix; an error message or an empty string.
-[[nodiscard]] QString exportPlot(QCustomPlot& plot, const QString& path, int widthPx = 0,
-                                 int heightPx = 0);
-
 }  // namespace ps
