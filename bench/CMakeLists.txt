@@ -1,8 +1,13 @@
-file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(bench_sources)
-  qt_add_executable(positioner-bench ${bench_sources})
-  target_link_libraries(positioner-bench PRIVATE positioner_devices positioner_warnings)
-endif()
+# Statistics, timing and memory helpers every bench shares.
+add_library(positioner_bench_support STATIC support/bench_stats.h support/bench_stats.cpp)
+target_include_directories(positioner_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(positioner_bench_support PRIVATE positioner_warnings)
+
+# The batch runner's speed and memory: bench/*.cpp -> positioner-bench.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+qt_add_executable(positioner-bench ${bench_sources})
+target_link_libraries(positioner-bench PRIVATE positioner_devices positioner_bench_support
+                      positioner_warnings)
 
 # GUI-side benches, one executable a folder: bench/<name>/*.cpp -> positioner-<name>-bench.
 foreach(name plot loop)
@@ -10,6 +15,6 @@ foreach(name plot loop)
   if(sources AND TARGET positioner_plots AND TARGET positioner_session)
     qt_add_executable(positioner-${name}-bench ${sources})
     target_link_libraries(positioner-${name}-bench PRIVATE positioner_plots positioner_session
-                          positioner_devices positioner_warnings)
+                          positioner_devices positioner_bench_support positioner_warnings)
   endif()
 endforeach()
