@@ -16,6 +16,13 @@ add_library(positioner_core STATIC
   experiment/runner.h experiment/runner.cpp
   experiment/paper_scenarios.h experiment/paper_scenarios.cpp
   experiment/spread.h experiment/spread.cpp
+  identification/student_t.h identification/student_t.cpp
+  identification/friction_fit.h identification/friction_fit.cpp
+  identification/velocity_pid.h identification/velocity_pid.cpp
+  identification/velocity_sweep.h identification/velocity_sweep.cpp
+  identification/sweep_simulation.h identification/sweep_simulation.cpp
+  identification/spectrum.h identification/spectrum.cpp
+  identification/identification.h identification/identification.cpp
 )
 target_include_directories(positioner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(positioner_core PUBLIC Eigen3::Eigen PRIVATE positioner_warnings)

@@ -4,6 +4,7 @@
 #include <QFileInfo>
 #include <QRegularExpression>
 
+#include "cli_identify.h"
 #include "cli_options.h"
 #include "cli_report.h"
 #include "csv_log.h"
@@ -54,6 +55,8 @@ int runCli(const QStringList& arguments, QTextStream& out, QTextStream& err) {
     printError(err, presets.error);
     return kExitFailure;
   }
+  if (arguments.size() > 1 && arguments[1] == QLatin1String("identify"))
+    return runIdentify(arguments, presets.catalog, out, err);
   ParseOutcome parsed = parseCommandLine(arguments, presets.catalog);
   if (!parsed.request) {
     out << parsed.out;

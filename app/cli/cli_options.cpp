@@ -49,6 +49,7 @@ constexpr char kGeneralHelp[] =
     "Commands:\n"
     "  run       Run one scenario: positioner-cli run --controller switching [--json]\n"
     "  compare   Run a paper experiment: positioner-cli compare --scenario fig8 [--json]\n"
+    "  identify  Identify gravity and friction (Section IV-A): positioner-cli identify [--json]\n"
     "\n"
     "Options:\n"
     "  -h, --help     Show this help; 'positioner-cli <command> --help' for a command.\n"
@@ -125,9 +126,11 @@ ParseOutcome parseCommandLine(const QStringList& arguments, const PresetCatalog&
     return o;
   }
   const QString command = positional.first();
+  if (command == QLatin1String("identify"))
+    return refused(QStringLiteral("identify comes first: positioner-cli identify [options]"));
   if (command != QLatin1String("run") && command != QLatin1String("compare"))
     return refused(QStringLiteral("unknown command '") + command +
-                   QStringLiteral("' (expected run or compare)"));
+                   QStringLiteral("' (expected run, compare or identify)"));
 
   // Second pass: the command's own options only.
   const bool run = command == QLatin1String("run");

@@ -6,6 +6,7 @@
 //       [--duration S] [--seed N] [--csv FILE] [--json]
 //   positioner-cli compare --scenario fig8|fig9|fig10|fig11 [--seed N] [--duration S]
 //       [--theta0 DEG] [--plant P] [--csv-dir DIR] [--json]
+//   positioner-cli identify … is parsed by cli_identify.h (runCli dispatches it first).
 #include <QString>
 #include <QStringList>
 #include <optional>

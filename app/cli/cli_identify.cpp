@@ -1,0 +1,178 @@
+#include "cli_identify.h"
+
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <optional>
+
+#include "cli_identify_output.h"
+#include "cli_options.h"
+#include "cli_reader.h"
+#include "cli_values.h"
+#include "csv_log.h"
+#include "identification/identification.h"
+#include "identification/sweep_simulation.h"
+#include "model/payload.h"
+
+namespace ps::cli {
+
+namespace {
+
+void addIdentifyOptions(QCommandLineParser& parser) {
+  parser.addHelpOption();
+  parser.addPositionalArgument("identify", "Identify gravity and friction.", "identify [options]");
+  parser.addOptions({
+      {"rig", "sim (the simulated rig; serial is not available yet). Default sim.", "rig"},
+      {"plant", "Plant preset of the simulated rig (default paper-rig).", "preset"},
+      {"payload", "Payload: 411.85, 200, 100 or any Nm > 0 (default 411.85).", "Nm"},
+      {"seed", "Random seed of the plant and encoder noise (default 1).", "n"},
+      {"velocities",
+       "Comma-separated target velocities in deg/s, both signs, run in this order "
+       "(default: +/-0.02 ... +/-0.9 in pairs).",
+       "list"},
+      {"json", "Print the results as one JSON document."},
+      {"csv-dir", "Write one CSV per velocity point and a summary CSV into this folder.", "dir"},
+  });
+}
+
+QString commandLine(const QStringList& arguments) {
+  QStringList words{QStringLiteral("positioner-cli")};
+  for (qsizetype i = 1; i < arguments.size(); ++i) {
+    QString a = arguments[i];
+    const bool plain = !a.isEmpty() && !a.contains(QLatin1Char(' ')) &&
+                       !a.contains(QLatin1Char('\'')) && !a.contains(QLatin1Char('"'));
+    words << (plain ? a : QLatin1Char('\'') + a.replace("'", "'\\''") + QLatin1Char('\''));
+  }
+  return words.join(QLatin1Char(' '));
+}
+
+QString parseVelocities(const QString& text, std::vector<double>* out) {
+  if (text.trimmed().isEmpty()) return QStringLiteral("--velocities needs a list of deg/s values");
+  out->clear();
+  const QStringList items = text.split(QLatin1Char(','));
+  for (const QString& item : items) {
+    double v = 0.0;
+    if (item.trimmed().isEmpty())
+      return QStringLiteral("--velocities has an empty entry (got ") + text + QLatin1Char(')');
+    if (QString why = parseFiniteNumber(QStringLiteral("velocities"), item.trimmed(), &v);
+        !why.isEmpty())
+      return why;
+    out->push_back(v);
+  }
+  return {};
+}
+
+QString checkRig(const QCommandLineParser& parser) {
+  if (!parser.isSet(QStringLiteral("rig"))) return {};
+  const QString rig = parser.value(QStringLiteral("rig"));
+  if (rig == QLatin1String("sim")) return {};
+  if (rig == QLatin1String("serial"))
+    return QStringLiteral(
+        "--rig serial: the serial rig is not available yet for identify (use --rig sim)");
+  return QStringLiteral("unknown rig '") + rig + QStringLiteral("' (expected sim)");
+}
+
+// Everything checked before anything runs; the request, or the one-line reason.
+std::optional<IdentifyRequest> buildRequest(const QCommandLineParser& parser,
+                                            const PresetCatalog& catalog, QString* why) {
+  if (*why = checkRig(parser); !why->isEmpty()) return std::nullopt;
+  OptionReader r(parser, catalog);
+  IdentifyRequest q;
+  q.plantPreset = r.plant();
+  r.positive("payload", "Nm", &q.payloadNm);
+  r.seed(&q.seed);
+  r.path("csv-dir", &q.csvDir);
+  if (r.ok() && r.has("velocities"))
+    r.fail(parseVelocities(r.text("velocities"), &q.plan.velocitiesDegS));
+  if (!r.ok()) {
+    *why = r.error();
+    return std::nullopt;
+  }
+  q.json = r.has("json");
+  const PlantPreset& preset = catalog.plants.at(q.plantPreset);
+  q.plant = preset.plant;
+  q.encoder = preset.encoder;
+  if (!catalog.payloads.empty()) {
+    const PayloadEffect effect = payloadEffect(q.payloadNm, catalog.payloads);
+    q.plant.gravityA = effect.gravityA;
+    q.plant.frictionScale = effect.frictionScale;
+  }
+  q.plan.velocityLimitDegS = q.plant.velocityLimitDegS;
+  std::string problem = q.plan.validate();
+  if (problem.empty()) problem = q.plant.validate();
+  if (problem.empty()) problem = q.encoder.validate();
+  if (!problem.empty()) {
+    *why = QString::fromStdString(problem);
+    return std::nullopt;
+  }
+  return q;
+}
+
+// Creates the folder and checks every file the run will write, so a bad path is refused first.
+QString prepareCsvDir(const IdentifyRequest& q) {
+  if (q.csvDir.isEmpty()) return {};
+  const QFileInfo dir(q.csvDir);
+  if (dir.exists() && !dir.isDir())
+    return QStringLiteral("--csv-dir ") + q.csvDir + QStringLiteral(" is not a folder");
+  if (!QDir().mkpath(q.csvDir)) return QStringLiteral("cannot create the folder ") + q.csvDir;
+  for (const QString& path : identifyCsvPaths(q))
+    if (QString why = checkWritable(path); !why.isEmpty()) return why;
+  return {};
+}
+
+int refuse(QTextStream& err, const QString& why, int code) {
+  err << "positioner-cli: " << why << '\n';
+  err.flush();
+  return code;
+}
+
+}  // namespace
+
+int runIdentify(const QStringList& arguments, const PresetCatalog& catalog, QTextStream& out,
+                QTextStream& err) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Identifies gravity and friction from constant-velocity runs (Section IV-A, (21)-(22)).");
+  addIdentifyOptions(parser);
+  if (!parser.parse(arguments)) return refuse(err, parser.errorText(), kExitUsage);
+  if (parser.isSet(QStringLiteral("help")) || parser.isSet(QStringLiteral("help-all"))) {
+    QString help = parser.helpText();
+    out << "Usage: positioner-cli identify [options]" << help.mid(help.indexOf('\n'))
+        << "\nExit codes: 0 identified, 1 the fit refused the data (the reason on stderr) or a\n"
+           "file could not be written, 2 bad input (nothing run, no file written).\n";
+    out.flush();
+    return kExitOk;
+  }
+  const QStringList names = parser.optionNames();
+  for (qsizetype i = 0; i < names.size(); ++i)
+    if (names.indexOf(names[i], i + 1) >= 0)
+      return refuse(err, QStringLiteral("--") + names[i] + QStringLiteral(" given more than once"),
+                    kExitUsage);
+  if (parser.positionalArguments().size() > 1)
+    return refuse(err,
+                  QStringLiteral("unexpected argument '") + parser.positionalArguments()[1] + "'",
+                  kExitUsage);
+  QString why;
+  std::optional<IdentifyRequest> request = buildRequest(parser, catalog, &why);
+  if (!request) return refuse(err, why, kExitUsage);
+  request->command = commandLine(arguments);
+  if (QString problem = prepareCsvDir(*request); !problem.isEmpty())
+    return refuse(err, problem, kExitUsage);
+
+  const SweepRunResult run =
+      runVelocitySweep(request->plan, request->plant, request->encoder, request->seed);
+  const SweepAnalysis analysis = analyzeSweep(run.points);
+  if (!request->csvDir.isEmpty())
+    if (QString problem = writeIdentifyCsv(*request, run.points, analysis); !problem.isEmpty())
+      return refuse(err, problem, kExitFailure);
+  if (!analysis.fit.ok)
+    return refuse(
+        err, QStringLiteral("identification failed: ") + QString::fromStdString(analysis.fit.error),
+        kExitFailure);
+  out << (request->json ? QString::fromUtf8(identifyJson(*request, run.points, analysis))
+                        : identifyText(*request, run.points, analysis));
+  out.flush();
+  return kExitOk;
+}
+
+}  // namespace ps::cli

@@ -1,0 +1,39 @@
+#pragma once
+// positioner-cli identify: the friction identification of the paper's Section IV-A.
+//   positioner-cli identify [--rig sim] [--plant P] [--payload NM] [--seed N]
+//       [--velocities LIST] [--json] [--csv-dir DIR]
+// A constant-velocity sweep (core/identification) with the gravity compensation off, the fit of
+// [k_g, F_c, F_s, F_v, v_s, δ_σ] with 95 % intervals, and the spectrum of ω_d − ω per point.
+// Exit codes: 0 identified, 1 the fit refused the data or a file could not be written,
+// 2 bad input (one stderr line, nothing run, nothing written).
+#include <QString>
+#include <QStringList>
+#include <QTextStream>
+#include <cstdint>
+#include <string>
+
+#include "identification/velocity_sweep.h"
+#include "model/encoder.h"
+#include "model/plant.h"
+#include "presets.h"
+
+namespace ps::cli {
+
+// A validated identify command line.
+struct IdentifyRequest {
+  std::string plantPreset = "paper-rig";
+  double payloadNm = kNominalPayloadNm;
+  std::uint64_t seed = 1;
+  PlantParams plant;
+  EncoderParams encoder;
+  SweepPlan plan;
+  bool json = false;
+  QString csvDir;   // empty: no CSV
+  QString command;  // the command line, for the CSV headers
+};
+
+// arguments[0] is the program name and arguments[1] is "identify".
+[[nodiscard]] int runIdentify(const QStringList& arguments, const PresetCatalog& catalog,
+                              QTextStream& out, QTextStream& err);
+
+}  // namespace ps::cli

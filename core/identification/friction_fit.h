@@ -1,0 +1,87 @@
+#pragma once
+// Least-squares identification of gravity and friction from constant-velocity data (the paper's
+// Section IV-A, (21)–(22)):
+//   u = k_g·cos θ + Ψ(ω),  Ψ(ω) = sign(ω)·(F_c + (F_s − F_c)·exp(−(|ω|/v_s)^δ)) + F_v·ω.
+// Bounded Levenberg–Marquardt on Eigen from a variable-projection start, 95 % confidence
+// intervals from s²·(JᵀJ)⁻¹ and the t quantile; refuses data that cannot determine a parameter.
+#include <array>
+#include <span>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "units.h"
+
+namespace ps {
+
+inline constexpr int kFrictionParameterCount = 6;
+// Names in the order of FrictionModel::toVector(), as in (22) and the CLI's JSON.
+inline constexpr std::array<const char*, kFrictionParameterCount> kFrictionParameterNames = {
+    "k_g", "F_c", "F_s", "F_v", "v_s", "delta"};
+
+using FrictionVector = Eigen::Matrix<double, kFrictionParameterCount, 1>;
+
+struct FrictionModel {
+  double gravityA = 0.0;              // k_g
+  double coulombA = 0.0;              // F_c
+  double staticA = 0.0;               // F_s
+  double viscousAPerDegS = 0.0;       // F_v
+  double stribeckVelocityDegS = 0.1;  // v_s
+  double stribeckExponent = 2.0;      // δ_σ
+
+  [[nodiscard]] FrictionVector toVector() const;
+  [[nodiscard]] static FrictionModel fromVector(const FrictionVector& v);
+  // The friction curve Ψ(ω) of (21) with the viscous term of (22); 0 at ω = 0.
+  [[nodiscard]] double frictionA(double omegaDegS) const;
+  // The steady current at constant velocity: k_g·cos θ + Ψ(ω).
+  [[nodiscard]] double currentA(double cosTheta, double omegaDegS) const;
+};
+
+// The paper's identified values (22).
+[[nodiscard]] FrictionModel paperFrictionModel();
+
+// One steady state: the mean current at a mean velocity and mean cos θ (one velocity point), or
+// one sample.
+struct FrictionObservation {
+  double cosTheta = 1.0;
+  double omegaDegS = 0.0;
+  double currentA = 0.0;
+  bool saturated = false;  // the drive hit its current limit while this was measured
+};
+
+struct FrictionFitOptions {
+  double currentLimitA = kCurrentLimitA;  // |u| at or above it counts as saturated
+  double confidence = 0.95;               // of the two-sided intervals
+  int maxIterations = 200;
+  int minObservations = 10;
+  int minPerDirection = 3;
+  int minBelowStribeck = 2;  // points with |ω| < v̂_s, and as many above it
+};
+
+struct FittedParameter {
+  double value = 0.0;
+  double standardError = 0.0;
+  double ciLow = 0.0;
+  double ciHigh = 0.0;
+};
+
+struct FrictionFitResult {
+  bool ok = false;
+  std::string error;  // why the data cannot be fitted or cannot determine a parameter
+  FrictionModel model;
+  std::array<FittedParameter, kFrictionParameterCount> parameters{};
+  Eigen::Matrix<double, kFrictionParameterCount, kFrictionParameterCount> covariance =
+      Eigen::Matrix<double, kFrictionParameterCount, kFrictionParameterCount>::Zero();
+  double residualRmsA = 0.0;  // sqrt(mean of squared residuals)
+  double tQuantile = 0.0;     // of the intervals
+  int observations = 0;
+  int degreesOfFreedom = 0;
+  int iterations = 0;
+};
+
+// Fits the model to the observations. On refusal ok is false, error says why, and no parameter
+// is reported as valid (they may hold the last iterate, for diagnosis only).
+[[nodiscard]] FrictionFitResult fitFriction(std::span<const FrictionObservation> observations,
+                                            const FrictionFitOptions& options = {});
+
+}  // namespace ps

@@ -1,0 +1,110 @@
+#pragma once
+// The constant-velocity sweep of the paper's Section IV-A: a velocity PID holds each ω_d of a
+// plan for a settle time, then the current, angle and velocity are recorded over a measurement
+// window. Gravity compensation is off (k_g is identified). The procedure is stepped one control
+// period at a time, so the same code drives the simulated axis here and any rig elsewhere.
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "identification/friction_fit.h"
+#include "identification/velocity_pid.h"
+
+namespace ps {
+
+// Both directions, paired (+ω, −ω) so the shaft comes back after each pair; dense through the
+// Stribeck region (v_s ≈ 0.11 deg/s in (22)) and on to 0.9 deg/s, inside the 1.03 deg/s limit.
+[[nodiscard]] std::vector<double> defaultSweepVelocitiesDegS();
+
+struct SweepPlan {
+  std::vector<double> velocitiesDegS = defaultSweepVelocitiesDegS();  // run in this order
+  double settleS = 4.0;      // after each target change, not recorded in the statistics
+  double windowMinS = 10.0;  // the measurement window: at least this long …
+  // … and travelling a whole multiple of this: two cycles of the harmonic drive's ripple
+  // (1.125°), so that angle-periodic disturbance averages out of the point's mean and shows as a
+  // resolved line in its spectrum. 0: windows of windowMinS.
+  double windowTravelDeg = 2.25;
+  double windowMaxS = 120.0;
+  VelocityPidGains gains;
+  double maxExcursionDeg = 30.0;  // the planned path may not leave ±this of the start angle
+  double currentLimitA = kCurrentLimitA;
+  double velocityLimitDegS = kVelocityLimitDegS;
+
+  [[nodiscard]] std::string validate() const;  // empty when the plan can run
+  // |ω_d| may use this share of the velocity limit, leaving room for the loop's overshoot.
+  static constexpr double kVelocityMargin = 0.95;
+  [[nodiscard]] double windowS(double omegaDegS) const;
+  [[nodiscard]] double totalDurationS() const;
+  // Largest |θ − θ_start| of the ideal ramps (deg).
+  [[nodiscard]] double plannedExcursionDeg() const;
+};
+
+struct SweepSample {
+  double tS = 0.0;  // since the start of the sweep
+  double thetaMeasDeg = 0.0;
+  double omegaMeasDegS = 0.0;
+  double currentA = 0.0;  // the drive current commanded (no compensation added)
+};
+
+// One velocity point: every sample (settle and window) and the window's statistics.
+struct SweepPoint {
+  double omegaTargetDegS = 0.0;
+  double settleS = 0.0;
+  double windowS = 0.0;
+  std::vector<SweepSample> samples;
+  std::size_t windowStart = 0;  // index of the first window sample
+  double meanOmegaDegS = 0.0;   // = Δθ/Δt over the window (the finite differences telescope)
+  double meanCurrentA = 0.0;
+  double currentStdA = 0.0;
+  double meanCosTheta = 1.0;
+  double minThetaDeg = 0.0;
+  double maxThetaDeg = 0.0;
+  // Standard deviation of the velocity over 0.5 s chunks, relative to |ω_d|: ≳ 0.5 is stick-slip.
+  double velocityRippleRel = 0.0;
+  bool saturated = false;  // |u| reached the current limit in the window
+
+  [[nodiscard]] std::span<const SweepSample> window() const {
+    return std::span<const SweepSample>(samples).subspan(windowStart);
+  }
+};
+
+class VelocitySweep {
+ public:
+  explicit VelocitySweep(SweepPlan plan);  // the plan must validate
+
+  // One control period: the measurement in, the current to command for the period out. After
+  // the last point the loop holds the shaft still (target 0) and finished() is true.
+  [[nodiscard]] double step(double thetaMeasDeg, double omegaMeasDegS);
+  [[nodiscard]] bool finished() const { return m_point >= m_plan.velocitiesDegS.size(); }
+  [[nodiscard]] std::size_t pointIndex() const { return m_point; }
+  [[nodiscard]] double elapsedS() const;
+  [[nodiscard]] double progress() const;  // 0..1 of the planned time
+  [[nodiscard]] const SweepPlan& plan() const { return m_plan; }
+  [[nodiscard]] const std::vector<SweepPoint>& points() const { return m_points; }  // completed
+  [[nodiscard]] std::vector<SweepPoint> takePoints() { return std::move(m_points); }
+
+ private:
+  void startPoint();
+  void finishPoint();
+
+  SweepPlan m_plan;
+  VelocityPid m_pid;
+  std::size_t m_point = 0;
+  long m_stepInPoint = 0;
+  long m_settleSteps = 0;
+  long m_windowSteps = 0;
+  long m_totalSteps = 0;
+  long m_plannedSteps = 0;
+  SweepPoint m_current;
+  std::vector<SweepPoint> m_points;
+};
+
+// The window statistics of a point from its samples (VelocitySweep calls it at each point's end).
+void summarizePoint(SweepPoint& point, double currentLimitA);
+
+// One observation per point, for fitFriction.
+[[nodiscard]] std::vector<FrictionObservation> frictionObservations(
+    std::span<const SweepPoint> points);
+
+}  // namespace ps

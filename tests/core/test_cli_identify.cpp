@@ -1,0 +1,182 @@
+// positioner-cli identify end to end (the real binary, through QProcess): the JSON shape, the
+// CSV folder, the refusals of bad input (exit 2, nothing written) and of data the fit cannot
+// use (exit 1).
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <cmath>
+
+#include "test_support.h"
+
+namespace {
+
+struct CliResult {
+  int exitCode = -1;
+  QString out;
+  QString err;
+};
+
+CliResult cli(const QStringList& args) {
+  QProcess p;
+  p.start(QStringLiteral(POSITIONER_CLI), QStringList{"identify"} + args);
+  CliResult r;
+  if (!p.waitForFinished(120000) || p.exitStatus() != QProcess::NormalExit) return r;
+  r.exitCode = p.exitCode();
+  r.out = QString::fromUtf8(p.readAllStandardOutput());
+  r.err = QString::fromUtf8(p.readAllStandardError());
+  return r;
+}
+
+// Twelve points, four below v_s per direction: a quick sweep the fit accepts on the drift-free
+// ideal-stribeck preset (on paper-rig the friction drift leaves delta undetermined from so few).
+const QString kShortList = "0.03,-0.03,0.05,-0.05,0.08,-0.08,0.12,-0.12,0.2,-0.2,0.5,-0.5";
+
+QStringList readLines(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  QStringList lines = QString::fromUtf8(f.readAll()).split(QStringLiteral("\r\n"));
+  if (!lines.isEmpty() && lines.last().isEmpty()) lines.removeLast();
+  return lines;
+}
+
+bool isNumber(const QJsonValue& v) { return v.isDouble() && std::isfinite(v.toDouble()); }
+
+}  // namespace
+
+class TestCliIdentify : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void jsonHasTheDocumentedShape() {
+    const CliResult r = cli({"--json"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.err.isEmpty());
+    // "parameters" then "residual_rms_a" lead, parameters in the order of (22).
+    QVERIFY2(r.out.startsWith(R"({"parameters":{"k_g":{"value":)"), qPrintable(r.out.left(80)));
+    QVERIFY(r.out.indexOf(R"("residual_rms_a":)") < r.out.indexOf(R"("rig":)"));
+    QJsonParseError error;
+    const QJsonObject root = QJsonDocument::fromJson(r.out.toUtf8(), &error).object();
+    QCOMPARE(error.error, QJsonParseError::NoError);
+    const QJsonObject parameters = root.value("parameters").toObject();
+    QCOMPARE(parameters.keys().size(), 6);
+    for (const char* name : {"k_g", "F_c", "F_s", "F_v", "v_s", "delta"}) {
+      const QJsonObject p = parameters.value(name).toObject();
+      QVERIFY2(isNumber(p.value("value")), name);
+      const QJsonArray ci = p.value("ci95").toArray();
+      QCOMPARE(ci.size(), 2);
+      QVERIFY(isNumber(ci[0]) && isNumber(ci[1]));
+      QVERIFY(ci[0].toDouble() <= p.value("value").toDouble());
+      QVERIFY(p.value("value").toDouble() <= ci[1].toDouble());
+    }
+    QVERIFY(isNumber(root.value("residual_rms_a")));
+    QCOMPARE(root.value("points").toArray().size(), 36);
+    // The paper rig's gravity and static friction, (22).
+    PS_NEAR(parameters.value("k_g").toObject().value("value").toDouble(), 0.4186, 0.05 * 0.4186);
+    PS_NEAR(parameters.value("F_s").toObject().value("value").toDouble(), 0.3222, 0.05 * 0.3222);
+  }
+
+  void tableByDefault() {
+    const CliResult r = cli({"--plant", "ideal-stribeck", "--velocities", kShortList});
+    QCOMPARE(r.exitCode, 0);
+    for (const char* text : {"k_g", "F_c", "F_s", "F_v", "v_s", "delta", "residual RMS"})
+      QVERIFY2(r.out.contains(QLatin1String(text)), text);
+  }
+
+  void csvFolderHoldsEveryPointAndASummary() {
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath("out");
+    const CliResult r = cli(
+        {"--plant", "ideal-stribeck", "--velocities", kShortList, "--csv-dir", dir, "--seed", "4"});
+    QCOMPARE(r.exitCode, 0);
+    const QStringList files = QDir(dir).entryList(QDir::Files, QDir::Name);
+    QCOMPARE(files.size(), 13);
+    QCOMPARE(files.first(), QString("point-01.csv"));
+    QCOMPARE(files.last(), QString("summary.csv"));
+    const QStringList point = readLines(QDir(dir).filePath("point-02.csv"));
+    for (const char* key : {"# app: ", "# plant_preset: ideal-stribeck", "# seed: 4",
+                            "# gravity_a: ", "# friction_static_a: ", "# velocity_pid_kp: ",
+                            "# sweep_settle_s: ", "# omega_target_deg_s: -0.03", "# window_s: "})
+      QVERIFY2(point.filter(QLatin1String(key)).size() == 1, key);
+    const qsizetype columns = point.indexOf("t_s,theta_meas_deg,omega_meas_deg_s,u_a");
+    QVERIFY(columns > 0);
+    QVERIFY(point.size() - columns - 1 > 1000);  // settle + window at 100 Hz
+    QCOMPARE(point[columns + 1].split(',').size(), 4);
+    const QStringList summary = readLines(QDir(dir).filePath("summary.csv"));
+    QCOMPARE(summary.filter("# fit_ok: true").size(), 1);
+    QCOMPARE(summary.filter("# k_g_ci95_low: ").size(), 1);
+    const qsizetype header = summary.indexOf(QRegularExpression("^point,omega_target_deg_s,.*"));
+    QVERIFY(header > 0);
+    QCOMPARE(summary.size() - header - 1, 12);
+  }
+
+  void badInputIsRefused_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QString>("reason");
+    QTest::newRow("unknown preset") << QStringList{"--plant", "nope"} << "unknown plant preset";
+    QTest::newRow("non-numeric list") << QStringList{"--velocities", "0.1,abc,-0.1"} << "abc";
+    QTest::newRow("empty list") << QStringList{"--velocities", ""} << "needs a list";
+    QTest::newRow("empty entry") << QStringList{"--velocities", "0.1,,-0.1"} << "empty entry";
+    QTest::newRow("zero velocity") << QStringList{"--velocities", "0.1,0,-0.1"} << "zero";
+    QTest::newRow("beyond the limit")
+        << QStringList{"--velocities", "1.2,-0.1"} << "velocity limit";
+    QTest::newRow("NaN") << QStringList{"--velocities", "nan,-0.1"} << "finite number";
+    QTest::newRow("one direction")
+        << QStringList{"--velocities", "0.1,0.2,0.3"} << "both directions";
+    QTest::newRow("serial rig") << QStringList{"--rig", "serial"} << "not available yet";
+    QTest::newRow("unknown rig") << QStringList{"--rig", "usb"} << "unknown rig";
+    QTest::newRow("negative payload") << QStringList{"--payload=-5"} << "--payload";
+    QTest::newRow("bad seed") << QStringList{"--seed", "x"} << "--seed";
+    QTest::newRow("unknown option") << QStringList{"--controller", "pid"} << "controller";
+    QTest::newRow("repeated option")
+        << QStringList{"--seed", "1", "--seed", "2"} << "more than once";
+  }
+  void badInputIsRefused() {
+    QFETCH(QStringList, args);
+    QFETCH(QString, reason);
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath("out");
+    const CliResult r = cli(args + QStringList{"--csv-dir", dir});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY(r.out.isEmpty());
+    QVERIFY2(r.err.startsWith("positioner-cli: ") && r.err.count('\n') == 1, qPrintable(r.err));
+    QVERIFY2(r.err.contains(reason), qPrintable(r.err));
+    QVERIFY(!QFileInfo::exists(dir));
+  }
+
+  void unwritableFolderIsRefused() {
+    QTemporaryDir tmp;
+    const QString file = tmp.filePath("a-file");
+    QFile f(file);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.close();
+    const CliResult r = cli({"--velocities", kShortList, "--csv-dir", file});
+    QCOMPARE(r.exitCode, 2);
+    QVERIFY2(r.err.contains("not a folder"), qPrintable(r.err));
+    QCOMPARE(QDir(tmp.path()).entryList(QDir::Files | QDir::Dirs | QDir::NoDotAndDotDot).size(), 1);
+  }
+
+  void dataTheFitCannotUseExitsWith1() {
+    // All points far above v_s: the Stribeck region is not sampled.
+    const CliResult r =
+        cli({"--velocities", "0.3,-0.3,0.4,-0.4,0.5,-0.5,0.7,-0.7,0.9,-0.9", "--json"});
+    QCOMPARE(r.exitCode, 1);
+    QVERIFY(r.out.isEmpty());
+    QVERIFY2(r.err.startsWith("positioner-cli: identification failed: "), qPrintable(r.err));
+    QVERIFY2(r.err.contains("Stribeck"), qPrintable(r.err));
+  }
+
+  void helpListsTheOptions() {
+    const CliResult r = cli({"--help"});
+    QCOMPARE(r.exitCode, 0);
+    for (const char* option : {"--rig", "--plant", "--payload", "--seed", "--velocities", "--json",
+                               "--csv-dir", "Exit codes"})
+      QVERIFY2(r.out.contains(QLatin1String(option)), option);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCliIdentify)
+#include "test_cli_identify.moc"
