@@ -8,6 +8,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(POSITIONER_BUILD_TESTS "Build the QtTest suite" ON)
 option(POSITIONER_WERROR "Treat warnings in project code as errors" ON)
+option(POSITIONER_FUZZ "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -32,4 +33,8 @@ add_subdirectory(bench)
 if(POSITIONER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(POSITIONER_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -116,27 +116,11 @@ QString headerValue(QString value) {
   return csvField(value);
 }
 
-void appendRow(QByteArray& out, const Sample& s) {
-  const double values[] = {s.tS,          s.thetaTrueDeg, s.thetaMeasDeg, s.omegaMeasDegS,
-                           s.setpointDeg, s.phiA,         s.sigmaAPerS,   s.currentA};
-  for (double v : values) {
-    out += csvNumber(v).toLatin1();
-    out += ',';
-  }
-  out += QByteArray::number(s.mode);
-  out += kLineEnd;
-}
-
 QByteArray render(const Scenario& scenario, const RunResult& result, const CsvLogInfo& info) {
   QByteArray out;
   out.reserve(static_cast<qsizetype>(result.log.size()) * 160 + 4096);
-  for (const auto& [key, value] : runCsvHeader(scenario, result.metrics, info)) {
-    out += "# " + key.toUtf8() + ": " + headerValue(value).toUtf8();
-    out += kLineEnd;
-  }
-  out += kCsvColumns;
-  out += kLineEnd;
-  for (const Sample& s : result.log) appendRow(out, s);
+  appendCsvHeader(out, runCsvHeader(scenario, result.metrics, info));
+  for (const Sample& s : result.log) appendCsvRow(out, s);
   return out;
 }
 
@@ -170,7 +154,7 @@ QString csvField(const QString& value) {
   return QLatin1Char('"') + quoted + QLatin1Char('"');
 }
 
-CsvHeader runCsvHeader(const Scenario& scenario, const Metrics& metrics, const CsvLogInfo& info) {
+CsvHeader settingsCsvHeader(const Scenario& scenario, const CsvLogInfo& info) {
   HeaderBuilder h;
   h.add("app", QString::fromLatin1(kAppName) + QLatin1Char(' ') + QLatin1String(kAppVersion));
   h.add("start_time_utc", info.startUtc.toUTC().toString(Qt::ISODateWithMs));
@@ -178,8 +162,35 @@ CsvHeader runCsvHeader(const Scenario& scenario, const Metrics& metrics, const C
   addController(h, scenario.controller);
   addPlant(h, scenario);
   addRun(h, scenario);
-  addMetrics(h, metrics);
   return h.take();
+}
+
+CsvHeader runCsvHeader(const Scenario& scenario, const Metrics& metrics, const CsvLogInfo& info) {
+  CsvHeader header = settingsCsvHeader(scenario, info);
+  HeaderBuilder h;
+  addMetrics(h, metrics);
+  for (auto& entry : h.take()) header.push_back(std::move(entry));
+  return header;
+}
+
+void appendCsvHeader(QByteArray& out, const CsvHeader& header) {
+  for (const auto& [key, value] : header) {
+    out += "# " + key.toUtf8() + ": " + headerValue(value).toUtf8();
+    out += kLineEnd;
+  }
+  out += kCsvColumns;
+  out += kLineEnd;
+}
+
+void appendCsvRow(QByteArray& out, const Sample& s) {
+  const double values[] = {s.tS,          s.thetaTrueDeg, s.thetaMeasDeg, s.omegaMeasDegS,
+                           s.setpointDeg, s.phiA,         s.sigmaAPerS,   s.currentA};
+  for (double v : values) {
+    out += csvNumber(v).toLatin1();
+    out += ',';
+  }
+  out += QByteArray::number(s.mode);
+  out += kLineEnd;
 }
 
 QString checkWritable(const QString& path) {

@@ -7,6 +7,7 @@
 // Files are written through QSaveFile (a temporary file in the target folder, renamed on
 // success): a write that fails for any reason leaves no file behind, not even a partial one, and
 // an existing file is replaced whole or not at all.
+#include <QByteArray>
 #include <QDateTime>
 #include <QString>
 #include <utility>
@@ -44,6 +45,13 @@ using CsvHeader = std::vector<std::pair<QString, QString>>;
 // Every setting of the scenario, then the metrics of the run.
 [[nodiscard]] CsvHeader runCsvHeader(const Scenario& scenario, const Metrics& metrics,
                                      const CsvLogInfo& info = {});
+
+// Every setting of the scenario without the metrics: the header of the streamed live log.
+[[nodiscard]] CsvHeader settingsCsvHeader(const Scenario& scenario, const CsvLogInfo& info = {});
+// Appends the `# key: value` lines, then the column row.
+void appendCsvHeader(QByteArray& out, const CsvHeader& header);
+// Appends one row of the log.
+void appendCsvRow(QByteArray& out, const Sample& sample);
 
 // Why `path` cannot be written, or an empty string. Opens (and discards) the temporary file the
 // real write would use, so nothing is left behind either way.

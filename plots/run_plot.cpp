@@ -2,8 +2,7 @@
 
 #include <qcustomplot.h>
 
-#include <algorithm>
-#include <cmath>
+#include "plot_style.h"
 
 namespace ps {
 
@@ -17,13 +16,10 @@ QVector<double> column(const std::vector<Sample>& log, double (*get)(const Sampl
 }  // namespace
 
 void plotRun(QCustomPlot& plot, const std::vector<Sample>& log, const RunPlotStyle& style) {
-  plot.clearGraphs();
-  plot.clearItems();
-  if (plot.plotLayout()->rowCount() > 1) plot.plotLayout()->removeAt(0);
-  plot.plotLayout()->simplify();
+  plotstyle::resetPlot(plot);
   const QVector<double> t = column(log, [](const Sample& s) { return s.tS; });
   const QVector<double> theta = column(log, [](const Sample& s) { return s.thetaMeasDeg; });
-  const double scale = style.phiScale;
+  const double scale = style.phiScale;  // plotstyle::kPhiScale by default
   QVector<double> phi;
   phi.reserve(theta.size());
   for (const Sample& s : log) phi.push_back(s.phiA * scale);
@@ -31,35 +27,31 @@ void plotRun(QCustomPlot& plot, const std::vector<Sample>& log, const RunPlotSty
 
   QCPGraph* thetaGraph = plot.addGraph();
   thetaGraph->setName(QStringLiteral("θ measured [deg]"));
-  thetaGraph->setPen(QPen(QColor(31, 119, 180), 1.4));
+  thetaGraph->setPen(plotstyle::thetaPen());
   thetaGraph->setData(t, theta, true);
   QCPGraph* phiGraph = plot.addGraph();
   phiGraph->setName(QStringLiteral("φ/100 [A]"));
-  phiGraph->setPen(QPen(QColor(255, 127, 14), 1.2));
+  phiGraph->setPen(plotstyle::phiPen());
   phiGraph->setData(t, phi, true);
   for (double side : {1.0, -1.0}) {
     QCPGraph* band = plot.addGraph();
-    band->setName(QStringLiteral("θ_d ± Δθ"));
-    band->setPen(QPen(Qt::black, 1.0, Qt::DashLine));
+    band->setName(plotstyle::bandName());
+    band->setPen(plotstyle::bandPen());
     const double y = setpoint + side * kCountDeg;
     band->setData({t.isEmpty() ? 0.0 : t.front(), t.isEmpty() ? 1.0 : t.back()}, {y, y}, true);
     if (side < 0) plot.legend->removeItem(plot.legend->itemCount() - 1);
   }
-  plot.xAxis->setLabel(QStringLiteral("time [s]"));
-  plot.yAxis->setLabel(QStringLiteral("θ [deg], φ/100 [A]"));
+  plot.xAxis->setLabel(plotstyle::timeLabel());
+  plot.yAxis->setLabel(plotstyle::thetaPhiLabel());
   plot.legend->setVisible(true);
-  plot.axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
   plot.rescaleAxes();
   // Keep the band readable: never zoom in further than ±4 counts around the setpoint.
   const QCPRange y = plot.yAxis->range();
-  const double half =
-      std::max({std::abs(y.upper - setpoint), std::abs(y.lower - setpoint), 4.0 * kCountDeg});
-  plot.yAxis->setRange(setpoint - 1.05 * half, setpoint + 1.05 * half);
+  plot.yAxis->setRange(plotstyle::bandFramedRange(y.lower, y.upper, setpoint));
   if (!style.title.isEmpty()) {
     plot.plotLayout()->insertRow(0);
-    plot.plotLayout()->addElement(
-        0, 0,
-        new QCPTextElement(&plot, style.title, QFont(QStringLiteral("sans"), 11, QFont::Bold)));
+    plot.plotLayout()->addElement(0, 0,
+                                  new QCPTextElement(&plot, style.title, plotstyle::titleFont()));
   }
   plot.replot();
 }

@@ -4,6 +4,7 @@
 
 #include "cli_values.h"
 #include "experiment/paper_scenarios.h"
+#include "paper_compare.h"
 
 namespace ps::cli {
 
@@ -108,12 +109,10 @@ Request buildCompareRequest(OptionReader& r) {
   r.path("csv-dir", &request.csvDir);
   if (!r.ok()) return request;
 
-  PaperSetup setup = r.catalog().paperSetup(plant);
-  setup.seed = seed;
-  setup.durationS = durationS;
-  if (r.has("theta0")) setup.theta0Deg = setup.farTheta0Deg = theta0Deg;  // fig11 too
+  PaperCompareOptions options{plant, seed, durationS, std::nullopt};
+  if (r.has("theta0")) options.theta0Deg = theta0Deg;  // fig11 too
   request.figure = QString::fromStdString(paperFigureName(*figure));
-  std::vector<Scenario> scenarios = paperScenarios(*figure, setup);
+  std::vector<Scenario> scenarios = paperCompareScenarios(r.catalog(), *figure, options);
   bool payloadsDiffer = false;
   for (const Scenario& s : scenarios)
     payloadsDiffer = payloadsDiffer || s.payloadNm != scenarios.front().payloadNm;

@@ -27,6 +27,10 @@ struct SoftLimits {
   }
 };
 
+// A move records for at most an hour: the active run's log then holds at most 360 000 samples
+// (≈32 MB with what its metrics need).
+inline constexpr double kMaxRunDurationS = 3600.0;
+
 // What the loop runs with. `scenario` carries the controller, plant preset and parameters,
 // payload, compensation and seed; its theta0, setpoint and duration are per move.
 struct SessionSettings {
@@ -34,16 +38,28 @@ struct SessionSettings {
   SoftLimits limits;
   double runDurationS = 60.0;  // a move records for this long unless superseded
   Pacing pacing = Pacing::kRealTime;
+  // Where the live log is streamed; empty: a new file in QStandardPaths::TempLocation. When the
+  // controller or the compensation changes the log continues in a new file (path-2.csv, …) so
+  // every file's header states the settings of all its rows.
+  QString liveLogPath;
+
+  [[nodiscard]] QString validate() const;  // empty when usable
 };
 
-// A finished move: the settings it ran with (theta0 = where it started, setpoint = the target,
-// durationS = how long it ran) and its log and metrics, as the batch runner would give.
+// A finished move: the settings it ran with (theta0 = where it started: the true angle where
+// the rig knows it, the measured one on hardware; omega0 = the measured velocity; setpoint = the
+// target; phi0 = the jog's last φ for a run that ends a jog, else default; durationS = how long
+// it ran) and its log (t from 0 at the move's start) and metrics. On the simulated rig with the
+// encoder noise off, a move started in the period the motor comes on (applyTogether) is exactly
+// runScenario(run.scenario): the brake leaves the plant as the scenario describes it.
 struct SessionRun {
   int id = 0;
   Scenario scenario;
   RunResult result;
   QDateTime startUtc;
-  QString endReason;  // "completed", "superseded by run N", "stop", "emergency stop", "fault: …"
+  // "completed", "superseded by run N", "superseded by jog", "stop", "emergency stop",
+  // "motor disabled", "controller changed", "session stopped", "fault: …"
+  QString endReason;
 };
 
 struct LoopStatus {
@@ -53,15 +69,19 @@ struct LoopStatus {
   double timeS = 0.0;  // loop time since start
   double setpointDeg = 0.0;
   double thetaMeasDeg = 0.0;
-  double loopRateHz = 0.0;  // periods per wall second over the last second
+  double loopRateHz = 0.0;   // periods per wall second over the last second
   double jitterP99Ms = 0.0;  // |wake − deadline| over the last 1000 periods
   double jitterMaxMs = 0.0;
-  long overruns = 0;          // periods whose work ended after the next deadline
-  long droppedSamples = 0;    // samples the GUI did not drain in time (ring full)
-  int activeRunId = 0;        // 0 when no move is recording
+  long overruns = 0;        // periods whose work ended after the next deadline
+  long droppedSamples = 0;  // samples the GUI did not drain in time (ring full)
+  int activeRunId = 0;      // 0 when no move is recording
 };
 
-class LoopWorker;  // lives on the loop thread
+// The session keeps the newest finished runs, at most kMaxKeptRuns and at most
+// kMaxKeptRunSamples log samples in all (≈36 MB), dropping the oldest first; the newest run is
+// always kept. Everything older is in the live log on disk.
+inline constexpr int kMaxKeptRuns = 16;
+inline constexpr std::size_t kMaxKeptRunSamples = 500000;
 
 class Session : public QObject {
   Q_OBJECT
@@ -85,11 +105,25 @@ class Session : public QObject {
   void emergencyStop();           // current to zero, motor off, latched; within one period
   void resetEmergencyStop();      // unlatch (the motor stays off until enable())
   void setController(const ControllerSpec& controller, GainsApply apply);
-  void setSettings(const SessionSettings& settings);  // plant, payload, limits, pacing…
+  // Limits and pacing apply now; run duration, compensation and controller at the next move.
+  // The plant, payload, encoder and seed belong to the rig: they change with start().
+  void setSettings(const SessionSettings& settings);
+  void clearFault();  // asks the rig to clear a latched fault (it stays disabled)
+  // Runs `commands` (calls of the functions above) and hands them to the loop together, so they
+  // apply in one period: applyTogether([&] { s.enable(); s.moveTo(0.0); }) starts the move in
+  // the period the motor comes on.
+  void applyTogether(const std::function<void()>& commands);
+
+  [[nodiscard]] const SessionSettings& settings() const;  // the last accepted settings
+  // The newest finished runs (see kMaxKeptRuns), oldest first.
+  [[nodiscard]] std::vector<std::shared_ptr<const SessionRun>> keptRuns() const;
 
   // GUI thread: appends the samples produced since the last call; returns how many.
   std::size_t drainSamples(std::vector<Sample>& out);
   [[nodiscard]] LoopStatus status() const;
+  // GUI thread: appends |wake − deadline| (ms) of every paced period since the last call, for a
+  // jitter histogram or a bench (16 384 held; older values are dropped when not drained).
+  std::size_t drainPeriodLatenessMs(std::vector<double>& out);
 
   // Path of the live log the loop streams to disk (CSV, flushed every second).
   [[nodiscard]] QString liveLogPath() const;
@@ -107,3 +141,4 @@ class Session : public QObject {
 }  // namespace ps
 
 Q_DECLARE_METATYPE(ps::SessionRun)
+Q_DECLARE_METATYPE(ps::RigState)

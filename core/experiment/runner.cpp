@@ -7,19 +7,22 @@
 
 namespace ps {
 
-namespace {
-PlantState initialState(const Scenario& s) {
+double driveCurrentA(double controllerCurrentA, double compensationA, double thetaMeasDeg) {
+  const double compensation = compensationA * std::cos(thetaMeasDeg * kPi / 180.0);
+  return saturate(controllerCurrentA + compensation, kCurrentLimitA);
+}
+
+PlantState initialPlantState(const Scenario& s) {
   PlantState state;
   state.thetaDeg = s.theta0Deg;
   state.omegaDegS = s.omega0DegS;
   state.stuck = s.omega0DegS == 0.0;
   return state;
 }
-}  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& scenario)
     : m_scenario(scenario),
-      m_axis(scenario.plant, scenario.encoder, initialState(scenario), scenario.seed),
+      m_axis(scenario.plant, scenario.encoder, initialPlantState(scenario), scenario.seed),
       m_controller(makeController(scenario.controller)) {
   ControlInput first{Encoder::quantizeDeg(scenario.theta0Deg), scenario.omega0DegS,
                      scenario.setpointDeg};
@@ -31,8 +34,7 @@ Sample ClosedLoop::step() {
   const AxisMeasurement meas = m_axis.measure();
   const ControlInput in{meas.thetaMeasDeg, meas.omegaMeasDegS, m_scenario.setpointDeg};
   const ControlOutput out = m_controller->step(in);
-  const double compensation = m_scenario.compensationA * std::cos(meas.thetaMeasDeg * kPi / 180.0);
-  m_lastDriveCurrentA = saturate(out.currentA + compensation, kCurrentLimitA);
+  m_lastDriveCurrentA = driveCurrentA(out.currentA, m_scenario.compensationA, meas.thetaMeasDeg);
   m_lastJumps = out.jumps;
   const Sample sample{t,
                       m_axis.plant().state().thetaDeg,

@@ -30,6 +30,13 @@ struct RunResult {
   std::vector<Sample> log;  // empty when not kept
 };
 
+// The drive current for a controller output u: u + compensation·cos θ_meas, saturated at i_max.
+// ClosedLoop::step and the live session both command exactly this.
+[[nodiscard]] double driveCurrentA(double controllerCurrentA, double compensationA,
+                                   double thetaMeasDeg);
+// The plant state a scenario starts from: θ0 and ω0, stuck when ω0 is 0.
+[[nodiscard]] PlantState initialPlantState(const Scenario& scenario);
+
 // The closed loop of one scenario, one period per step(): used by the batch runner and by
 // anything that paces the loop itself.
 class ClosedLoop {

@@ -22,6 +22,8 @@ class SimulatedAxis {
   [[nodiscard]] AxisMeasurement measure();
   // Applies the drive current (A, the drive saturates it at i_max) for one period.
   void applyCurrent(double currentA, double periodS = kSampleTimeS);
+  // The holding brake for one period: the shaft at rest (Plant::holdAtRest).
+  void holdAtRest() { m_plant.holdAtRest(); }
 
   [[nodiscard]] const Plant& plant() const { return m_plant; }
 

@@ -65,6 +65,11 @@ void Plant::advance(double currentA, double durationS) {
   for (int k = 0; k < n; ++k) advanceSubstep(currentA, h);
 }
 
+void Plant::holdAtRest() {
+  m_state.omegaDegS = 0.0;
+  m_state.stuck = true;
+}
+
 // One substep with the friction law's set-valued stick handled exactly: at rest the contact
 // holds any force inside the breakaway band; in motion the velocity's zero crossing is located
 // within the substep and the stick test is made there, so nothing chatters around ω = 0.

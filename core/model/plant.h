@@ -52,6 +52,10 @@ class Plant {
 
   // Holds the drive current (already saturated) constant for durationS and integrates.
   void advance(double currentA, double durationS);
+  // A holding brake clamps the shaft: ω := 0, stuck. Nothing else evolves while it holds (dwell
+  // time and friction drift keep their values), so a move from a braked start is the batch
+  // runner's scenario from that state.
+  void holdAtRest();
 
   [[nodiscard]] const PlantState& state() const { return m_state; }
   [[nodiscard]] const PlantParams& params() const { return m_params; }

@@ -1,0 +1,74 @@
+#pragma once
+// What the GUI thread and the loop thread share, and nothing else: the command queue (a mutex
+// held only for a push or a swap), the e-stop counter (atomic), the sample ring (lock-free) and
+// the status snapshot (the loop publishes with try_lock, so it never waits on a GUI reader).
+#include <QString>
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+#include "sample_ring.h"
+#include "session.h"
+
+namespace ps {
+
+struct LoopCommand {
+  enum class Kind {
+    kEnable,
+    kDisable,
+    kMoveTo,
+    kMoveBy,
+    kStepJog,
+    kJog,
+    kHold,
+    kResetEmergencyStop,
+    kSetController,
+    kSetSettings,
+    kClearFault,
+  };
+  Kind kind = Kind::kHold;
+  double value = 0.0;                  // setpoint or delta (deg), jog velocity (deg/s)
+  int counts = 0;                      // step jog
+  std::uint64_t emergencyStopSeq = 0;  // reset: the e-stops issued before it
+  std::optional<ControllerSpec> controller;
+  GainsApply apply = GainsApply::kNextMove;
+  std::optional<SessionSettings> settings;
+};
+
+// 2^16 samples ≈ 4.7 MB: 655 s of real-time samples, 65 s at ×10.
+inline constexpr std::size_t kSampleRingCapacity = std::size_t{1} << 16;
+inline constexpr std::size_t kLatenessRingCapacity = std::size_t{1} << 14;
+
+struct LoopChannel {
+  void push(std::vector<LoopCommand> commands) {
+    std::lock_guard lock(commandMutex);
+    for (auto& c : commands) pendingCommands.push_back(std::move(c));
+  }
+  // Loop thread: takes every pending command, so a batch pushed together applies in one period.
+  void takeCommands(std::deque<LoopCommand>& out) {
+    std::lock_guard lock(commandMutex);
+    out.swap(pendingCommands);
+  }
+
+  std::mutex commandMutex;
+  std::deque<LoopCommand> pendingCommands;
+
+  std::atomic<std::uint64_t> emergencyStopRequests{0};  // incremented by emergencyStop()
+  // The requests a loop has acted on: one pressed while no loop ran is acted on by the next.
+  std::atomic<std::uint64_t> emergencyStopsHandled{0};
+  std::atomic<bool> emergencyStopLatched{false};  // written by the loop
+  std::atomic<bool> stopRequested{false};
+  std::atomic<int> nextRunId{1};
+
+  SampleRing samples{kSampleRingCapacity};
+  SpscRing<double> latenessMs{kLatenessRingCapacity};  // |wake − deadline| of paced periods
+
+  mutable std::mutex statusMutex;
+  LoopStatus status;
+  QString liveLogPath;
+};
+
+}  // namespace ps

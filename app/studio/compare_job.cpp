@@ -1,0 +1,121 @@
+#include "compare_job.h"
+
+#include <QLoggingCategory>
+#include <memory>
+
+#include "paper_compare.h"
+#include "presets.h"
+
+Q_LOGGING_CATEGORY(lcCompare, "ps.studio.compare")
+
+namespace ps {
+
+namespace {
+
+QString compareLabel(const Scenario& s, bool withPayload) {
+  QString label = QString::fromStdString(controllerName(s.controller.kind));
+  if (s.controller.kind == ControllerKind::kReset)
+    label += s.controller.resetTuning >= 1 ? QStringLiteral(" t%1").arg(s.controller.resetTuning)
+                                           : QStringLiteral(" custom");
+  if (withPayload) label += QStringLiteral(" %1 Nm").arg(s.payloadNm, 0, 'g', 6);
+  return label;
+}
+
+}  // namespace
+
+QString paperCompareRuns(const PresetCatalog& catalog, const QString& figure, std::uint64_t seed,
+                         double durationS, std::vector<CompareRun>* out) {
+  const auto fig = paperFigureFromName(figure.toStdString());
+  if (!fig)
+    return QStringLiteral("unknown scenario '%1' (expected fig8, fig9, fig10, fig11 or %2)")
+        .arg(figure, QLatin1String(kCurrentSettingsName));
+  PaperCompareOptions options;
+  options.seed = seed;
+  options.durationS = durationS;
+  if (!catalog.plants.contains(options.plantPreset))
+    return QStringLiteral("plant preset '%1' is not in the preset catalog")
+        .arg(QString::fromStdString(options.plantPreset));
+  const std::vector<Scenario> scenarios = paperCompareScenarios(catalog, *fig, options);
+  bool payloadsDiffer = false;
+  for (const Scenario& s : scenarios)
+    payloadsDiffer = payloadsDiffer || s.payloadNm != scenarios.front().payloadNm;
+  std::vector<CompareRun> runs;
+  for (const Scenario& s : scenarios) {
+    if (std::string why = s.validate(); !why.empty())
+      return figure + QStringLiteral(": ") + QString::fromStdString(why);
+    runs.push_back({compareLabel(s, payloadsDiffer || s.payloadNm != kNominalPayloadNm), s});
+  }
+  *out = std::move(runs);
+  return {};
+}
+
+QString currentSettingsRuns(const Scenario& base, const std::vector<ControllerKind>& kinds,
+                            std::vector<CompareRun>* out) {
+  if (kinds.empty()) return QStringLiteral("choose at least one controller to compare");
+  std::vector<CompareRun> runs;
+  for (ControllerKind kind : kinds) {
+    Scenario s = base;
+    s.controller.kind = kind;
+    const QString label = compareLabel(s, false);
+    if (std::string why = s.validate(); !why.empty())
+      return label + QStringLiteral(": ") + QString::fromStdString(why);
+    runs.push_back({label, std::move(s)});
+  }
+  *out = std::move(runs);
+  return {};
+}
+
+CompareJob::CompareJob(QObject* parent) : QObject(parent) {}
+
+CompareJob::~CompareJob() {
+  m_cancel.store(true);
+  joinWorker();
+}
+
+void CompareJob::joinWorker() {
+  if (m_worker.joinable()) m_worker.join();
+}
+
+bool CompareJob::start(const QString& name, std::vector<CompareRun> runs) {
+  if (m_running || runs.empty()) return false;
+  joinWorker();  // a finished worker may not have been joined yet
+  m_cancel.store(false);
+  m_running = true;
+  const int total = static_cast<int>(runs.size());
+  emit progress(0, total);
+  auto outcome = std::make_shared<CompareOutcome>();
+  outcome->name = name;
+  outcome->runs = std::move(runs);
+  qCDebug(lcCompare) << "comparing" << name << "with" << total << "runs";
+  // The worker only reads `outcome` and m_cancel; the results come back to this object's thread
+  // through queued calls, which Qt drops if the job is destroyed first (after the join).
+  m_worker = std::thread([this, outcome, total] {
+    std::vector<Scenario> scenarios;
+    for (const CompareRun& r : outcome->runs) scenarios.push_back(r.scenario);
+    std::atomic<int> done{0};
+    RunOptions options;
+    options.keepLog = true;
+    options.cancel = &m_cancel;
+    outcome->results = runScenarios(scenarios, options, 0, [this, &done, total](int) {
+      const int n = ++done;
+      QMetaObject::invokeMethod(
+          this, [this, n, total] { emit progress(n, total); }, Qt::QueuedConnection);
+    });
+    outcome->cancelled = m_cancel.load();
+    QMetaObject::invokeMethod(
+        this,
+        [this, outcome] {
+          joinWorker();
+          m_running = false;
+          emit finished(*outcome);
+        },
+        Qt::QueuedConnection);
+  });
+  return true;
+}
+
+void CompareJob::cancel() {
+  if (m_running) m_cancel.store(true);
+}
+
+}  // namespace ps

@@ -1,0 +1,70 @@
+#pragma once
+// Plant and payload of the simulated rig: the plant preset of the catalog and its main
+// parameters, the payload (presets of Fig. 10 or custom Nm), the gravity compensation, the
+// initial angle, encoder noise and the seed. It builds the scenario the way positioner-cli does
+// (ps::makeScenario on the catalog's paper setup, the payload mapped by the catalog's
+// calibration), so the GUI and the CLI run the same plant for the same choices.
+#include <QWidget>
+#include <optional>
+
+#include "presets.h"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QPushButton;
+class QSpinBox;
+
+namespace ps {
+
+class NumberField;
+
+class PlantPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit PlantPanel(const PresetCatalog& catalog, QWidget* parent = nullptr);
+
+  // The scenario for a controller, or nullopt while a field or the result is refused.
+  [[nodiscard]] std::optional<Scenario> scenario(const ControllerSpec& controller) const;
+  // Why the plant side is refused ("" when fine); scenario() also refuses an invalid controller.
+  [[nodiscard]] QString problem() const;
+  void setScenario(const Scenario& scenario);  // shows the plant side of a scenario
+
+  void setNoiseEnabled(bool enabled);
+
+ signals:
+  void applyRequested();  // the operator asked to restart the rig with these settings
+  void changed();
+
+ private:
+  [[nodiscard]] QWidget* buildPlantGroup();
+  [[nodiscard]] QWidget* buildLoadGroup();
+  void showPreset(const QString& name);
+  [[nodiscard]] std::optional<double> payloadNm() const;
+  [[nodiscard]] QString fieldProblem() const;
+  [[nodiscard]] Scenario build(const ControllerSpec& controller) const;  // fields must be valid
+  void revalidate();
+
+  PresetCatalog m_catalog;
+  QComboBox* m_preset = nullptr;
+  QLabel* m_presetText = nullptr;
+  NumberField* m_inertia = nullptr;
+  NumberField* m_coulomb = nullptr;
+  NumberField* m_static = nullptr;
+  NumberField* m_viscous = nullptr;
+  NumberField* m_stribeckVelocity = nullptr;
+  NumberField* m_stribeckExponent = nullptr;
+  QCheckBox* m_dwellEffect = nullptr;
+  QCheckBox* m_vibration = nullptr;
+  QCheckBox* m_drift = nullptr;
+  QComboBox* m_payload = nullptr;
+  NumberField* m_customPayload = nullptr;
+  NumberField* m_compensation = nullptr;
+  NumberField* m_theta0 = nullptr;
+  QCheckBox* m_noise = nullptr;
+  QSpinBox* m_seed = nullptr;
+  QLabel* m_problem = nullptr;
+  QPushButton* m_apply = nullptr;
+};
+
+}  // namespace ps

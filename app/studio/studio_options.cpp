@@ -1,0 +1,128 @@
+#include "studio_options.h"
+
+#include <QCommandLineParser>
+#include <QFileInfo>
+#include <QLocale>
+#include <QRegularExpression>
+#include <cmath>
+
+#include "csv_log.h"
+
+namespace ps {
+
+namespace {
+
+constexpr char kProgram[] = "positioner-studio: ";
+
+std::optional<double> finiteNumber(const QString& text) {
+  bool ok = false;
+  const double v = QLocale::c().toDouble(text.trimmed(), &ok);
+  if (!ok || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+QString check(const QCommandLineParser& p, StudioOptions* o) {
+  if (!p.positionalArguments().isEmpty())
+    return QStringLiteral("unexpected argument '") + p.positionalArguments().front() + "'";
+  if (p.isSet(QStringLiteral("scenario"))) {
+    o->scenario = p.value(QStringLiteral("scenario"));
+    if (!QStringList{"fig8", "fig9", "fig10", "fig11"}.contains(o->scenario))
+      return QStringLiteral("unknown scenario '") + o->scenario +
+             "' (expected fig8, fig9, fig10 or fig11)";
+  }
+  if (p.isSet(QStringLiteral("move"))) {
+    o->moveDeg = finiteNumber(p.value(QStringLiteral("move")));
+    if (!o->moveDeg || std::abs(*o->moveDeg) > 90.0)
+      return QStringLiteral("--move needs an angle in deg within ±90, got '") +
+             p.value(QStringLiteral("move")) + "'";
+  }
+  if (p.isSet(QStringLiteral("record"))) {
+    o->recordS = finiteNumber(p.value(QStringLiteral("record")));
+    if (!o->recordS || *o->recordS < kSampleTimeS || *o->recordS > kMaxRunDurationS)
+      return QStringLiteral("--record needs a duration in s from 0.01 to 3600, got '") +
+             p.value(QStringLiteral("record")) + "'";
+  }
+  if (p.isSet(QStringLiteral("pacing"))) {
+    const QString v = p.value(QStringLiteral("pacing"));
+    if (v == QLatin1String("x1"))
+      o->pacing = Pacing::kRealTime;
+    else if (v == QLatin1String("x10"))
+      o->pacing = Pacing::kTimes10;
+    else if (v == QLatin1String("max"))
+      o->pacing = Pacing::kAsFastAsPossible;
+    else
+      return QStringLiteral("unknown pacing '") + v + "' (expected x1, x10 or max)";
+  }
+  if (p.isSet(QStringLiteral("size"))) {
+    static const QRegularExpression kSize(QStringLiteral("^(\\d{3,4})x(\\d{3,4})$"));
+    const auto m = kSize.match(p.value(QStringLiteral("size")));
+    if (!m.hasMatch())
+      return QStringLiteral("--size needs WIDTHxHEIGHT in pixels (e.g. 1600x1000), got '") +
+             p.value(QStringLiteral("size")) + "'";
+    o->windowSize = QSize(m.captured(1).toInt(), m.captured(2).toInt());
+  }
+  if (p.isSet(QStringLiteral("screenshot"))) {
+    o->screenshotPath = p.value(QStringLiteral("screenshot"));
+    if (!o->screenshotPath.endsWith(QLatin1String(".png"), Qt::CaseInsensitive))
+      return QStringLiteral("--screenshot needs a .png file, got '") + o->screenshotPath + "'";
+    if (o->scenario.isEmpty() && !o->moveDeg)
+      return QStringLiteral("--screenshot needs --scenario or --move (what to show)");
+    if (const QString why = checkWritable(o->screenshotPath); !why.isEmpty()) return why;
+    o->useSettings = false;
+  }
+  if (!o->scenario.isEmpty() && o->moveDeg)
+    return QStringLiteral("--scenario and --move cannot be combined");
+  if (p.isSet(QStringLiteral("no-settings"))) o->useSettings = false;
+  return {};
+}
+
+}  // namespace
+
+StudioOptionsOutcome parseStudioOptions(const QStringList& arguments) {
+  QCommandLineParser p;
+  p.setApplicationDescription(QStringLiteral(
+      "Positioner Studio: drive the positioner (simulated rig) and compare its controllers."));
+  const QCommandLineOption help = p.addHelpOption();
+  const QCommandLineOption version = p.addVersionOption();
+  p.addOptions({
+      {QStringLiteral("scenario"),
+       QStringLiteral("Run the paper's comparison fig8|fig9|fig10|fig11."), QStringLiteral("name")},
+      {QStringLiteral("move"), QStringLiteral("Enable the simulated rig and move to DEG."),
+       QStringLiteral("deg")},
+      {QStringLiteral("record"), QStringLiteral("Record each move for S seconds."),
+       QStringLiteral("s")},
+      {QStringLiteral("screenshot"),
+       QStringLiteral(
+           "When the comparison or move has ended, save the window as FILE.png and quit."),
+       QStringLiteral("file")},
+      {QStringLiteral("pacing"), QStringLiteral("Loop pacing: x1 (default), x10 or max."),
+       QStringLiteral("pacing")},
+      {QStringLiteral("size"), QStringLiteral("Window size, default 1600x1000."),
+       QStringLiteral("WxH")},
+      {QStringLiteral("no-settings"), QStringLiteral("Neither read nor write saved settings.")},
+  });
+  StudioOptionsOutcome outcome;
+  if (!p.parse(arguments)) {
+    outcome.err = kProgram + p.errorText();
+    outcome.exitCode = kStudioExitUsage;
+    return outcome;
+  }
+  if (p.isSet(help)) {
+    outcome.out = p.helpText();
+    return outcome;
+  }
+  if (p.isSet(version)) {
+    outcome.out = QStringLiteral("positioner-studio ") + kAppVersion + '\n';
+    return outcome;
+  }
+  StudioOptions options;
+  if (const QString why = check(p, &options); !why.isEmpty()) {
+    outcome.err = kProgram + why;
+    outcome.exitCode = kStudioExitUsage;
+    return outcome;
+  }
+  outcome.options = options;
+  return outcome;
+}
+
+}  // namespace ps

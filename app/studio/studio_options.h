@@ -1,0 +1,40 @@
+#pragma once
+// The command line of positioner-studio, parsed with QCommandLineParser and checked in full
+// before a window opens:
+//   positioner-studio [--scenario fig8|fig9|fig10|fig11] [--move DEG] [--record S]
+//                     [--screenshot FILE.png] [--pacing x1|x10|max] [--size WxH] [--no-settings]
+// --scenario runs that comparison in the Compare view; --move enables the simulated rig and moves
+// to DEG. With --screenshot the window is grabbed once the comparison or the move has ended and
+// the application quits (no QSettings are read or written then, so shots are reproducible).
+#include <QSize>
+#include <QString>
+#include <QStringList>
+#include <optional>
+
+#include "session.h"
+
+namespace ps {
+
+inline constexpr int kStudioExitUsage = 2;
+
+struct StudioOptions {
+  QString scenario;        // "" or fig8..fig11
+  QString screenshotPath;  // "" or a .png path whose folder exists
+  std::optional<double> moveDeg;
+  std::optional<double> recordS;  // how long a move records (SessionSettings::runDurationS)
+  std::optional<Pacing> pacing;
+  QSize windowSize{1600, 1000};
+  bool useSettings = true;  // QSettings: window layout and last settings
+};
+
+struct StudioOptionsOutcome {
+  std::optional<StudioOptions> options;  // absent: print `out` or `err` and exit with exitCode
+  QString out;
+  QString err;  // one line "positioner-studio: …"
+  int exitCode = 0;
+};
+
+// arguments[0] is the program name, as in QCoreApplication::arguments().
+[[nodiscard]] StudioOptionsOutcome parseStudioOptions(const QStringList& arguments);
+
+}  // namespace ps

@@ -1,0 +1,412 @@
+#include "csv_read.h"
+
+#include <QFile>
+#include <QHash>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+
+#include "control/controller.h"
+
+namespace ps {
+
+namespace {
+
+constexpr int kSampleColumns = 9;
+
+// Splits one line into RFC 4180 fields: quoted fields may hold commas and doubled quotes; a
+// quote elsewhere, text after a closing quote or an unterminated quote is an error.
+QString splitFields(QByteArrayView line, std::vector<QByteArray>* fields) {
+  fields->clear();
+  qsizetype i = 0;
+  const qsizetype n = line.size();
+  while (true) {
+    QByteArray field;
+    if (i < n && line[i] == '"') {
+      ++i;
+      while (true) {
+        if (i >= n) return QStringLiteral("unterminated quoted field");
+        if (line[i] == '"') {
+          if (i + 1 < n && line[i + 1] == '"') {
+            field += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        field += line[i++];
+      }
+      if (i < n && line[i] != ',') return QStringLiteral("text after a closing quote");
+    } else {
+      const qsizetype start = i;
+      while (i < n && line[i] != ',') {
+        if (line[i] == '"') return QStringLiteral("quote inside an unquoted field");
+        ++i;
+      }
+      field = line.sliced(start, i - start).toByteArray();
+    }
+    fields->push_back(std::move(field));
+    if (i >= n) return {};
+    ++i;  // the comma; a trailing comma makes one more (empty) field
+    if (i == n) {
+      fields->emplace_back();
+      return {};
+    }
+  }
+}
+
+bool parseDouble(const QByteArray& text, double* out) {
+  bool ok = false;
+  *out = text.toDouble(&ok);
+  return ok;
+}
+
+QStringList expectedColumns() { return QString::fromLatin1(kCsvColumns).split(QLatin1Char(',')); }
+
+// Applies header values to a scenario; the first malformed value is kept in `error`.
+class HeaderApplier {
+ public:
+  HeaderApplier(const QHash<QString, QString>& values, QString* error)
+      : m_values(values), m_error(error) {}
+  [[nodiscard]] const QString& failedKey() const { return m_failedKey; }
+
+  void number(const char* key, double* out) {
+    const auto it = m_values.find(QLatin1String(key));
+    if (it == m_values.end()) return;
+    bool ok = false;
+    const double v = it->toDouble(&ok);
+    if (!ok || !std::isfinite(v)) return fail(key, QStringLiteral("a finite number"), *it);
+    *out = v;
+  }
+  void integer(const char* key, int* out) {
+    const auto it = m_values.find(QLatin1String(key));
+    if (it == m_values.end()) return;
+    bool ok = false;
+    const int v = it->toInt(&ok);
+    if (!ok) return fail(key, QStringLiteral("an integer"), *it);
+    *out = v;
+  }
+  void boolean(const char* key, bool* out) {
+    const auto it = m_values.find(QLatin1String(key));
+    if (it == m_values.end()) return;
+    if (*it == QLatin1String("true"))
+      *out = true;
+    else if (*it == QLatin1String("false"))
+      *out = false;
+    else
+      fail(key, QStringLiteral("true or false"), *it);
+  }
+  void custom(const char* key, const QString& expected,
+              const std::function<bool(const QString&)>& apply) {
+    const auto it = m_values.find(QLatin1String(key));
+    if (it != m_values.end() && !apply(*it)) fail(key, expected, *it);
+  }
+  void fail(const char* key, const QString& expected, const QString& got) {
+    if (!m_error->isEmpty()) return;
+    m_failedKey = QLatin1String(key);
+    *m_error = QStringLiteral("header %1: expected %2, got '%3'").arg(m_failedKey, expected, got);
+  }
+
+ private:
+  const QHash<QString, QString>& m_values;
+  QString* m_error;
+  QString m_failedKey;
+};
+
+QHash<QString, QString> headerMap(const CsvHeader& header) {
+  QHash<QString, QString> values;
+  for (const auto& [key, value] : header) values.insert(key, value);
+  return values;
+}
+
+void applyController(HeaderApplier& h, const QHash<QString, QString>& values, Scenario* s) {
+  ControllerSpec& c = s->controller;
+  h.custom("controller", QStringLiteral("pid, cascade, reset, switching or switching-exact"),
+           [&](const QString& v) {
+             const auto kind = controllerFromName(v.toStdString());
+             if (kind) c.kind = *kind;
+             return kind.has_value();
+           });
+  h.custom("tuning", QStringLiteral("none, custom or 1..4"), [&](const QString& v) {
+    if (v == QLatin1String("none") || v == QLatin1String("custom")) {
+      c.resetTuning = 0;
+      return true;
+    }
+    bool ok = false;
+    c.resetTuning = v.toInt(&ok);
+    return ok && c.resetTuning >= 1 && c.resetTuning <= 4;
+  });
+  if (!values.contains(QStringLiteral("tuning")) && c.kind != ControllerKind::kReset)
+    c.resetTuning = 0;
+  PidGains& main = c.kind == ControllerKind::kCascade ? c.cascade.position : c.gains;
+  h.number("kp", &main.kp);
+  h.number("ki", &main.ki);
+  h.number("kd", &main.kd);
+  h.number("cascade_velocity_kp", &c.cascade.velocity.kp);
+  h.number("cascade_velocity_ki", &c.cascade.velocity.ki);
+  h.number("cascade_velocity_kd", &c.cascade.velocity.kd);
+  h.number("cascade_velocity_command_limit_deg_s", &c.cascade.velocityCommandLimitDegS);
+  h.number("reset_static_friction_estimate_a", &c.reset.staticFrictionEstimateA);
+  h.number("reset_dwell_time_s", &c.reset.dwellTimeS);
+  h.boolean("pid_anti_windup", &c.pidOptions.antiWindup);
+  h.number("pid_current_limit_a", &c.pidOptions.currentLimitA);
+}
+
+void applyPlant(HeaderApplier& h, Scenario* s) {
+  PlantParams& p = s->plant;
+  FrictionParams& f = p.friction;
+  h.custom("plant_preset", QStringLiteral("a preset name"), [&](const QString& v) {
+    s->plantPreset = v.toStdString();
+    return !v.isEmpty();
+  });
+  h.number("payload_nm", &s->payloadNm);
+  h.number("gravity_a", &p.gravityA);
+  h.number("friction_scale", &p.frictionScale);
+  h.number("inertia_a_per_deg_s2", &p.inertiaAPerDegS2);
+  h.number("friction_coulomb_a", &f.coulombA);
+  h.number("friction_static_a", &f.staticA);
+  h.number("friction_viscous_a_per_deg_s", &f.viscousAPerDegS);
+  h.number("friction_stribeck_velocity_deg_s", &f.stribeckVelocityDegS);
+  h.number("friction_stribeck_exponent", &f.stribeckExponent);
+  h.number("friction_dwell_static_forward_a", &f.dwellStaticForwardA);
+  h.number("friction_dwell_static_backward_a", &f.dwellStaticBackwardA);
+  h.number("friction_dwell_time_constant_s", &f.dwellTimeConstantS);
+  h.number("velocity_limit_deg_s", &p.velocityLimitDegS);
+  h.boolean("vibration_enabled", &p.vibration.enabled);
+  h.number("vibration_amplitude_a", &p.vibration.amplitudeA);
+  h.number("vibration_wavelength_deg", &p.vibration.wavelengthDeg);
+  h.boolean("friction_variation_enabled", &p.frictionVariation.enabled);
+  h.number("friction_variation_relative_std", &p.frictionVariation.relativeStd);
+  h.number("friction_variation_correlation_time_s", &p.frictionVariation.correlationTimeS);
+  h.integer("substeps_per_sample", &p.substepsPerSample);
+  h.boolean("encoder_noise_enabled", &s->encoder.noiseEnabled);
+  h.number("encoder_standstill_std_deg", &s->encoder.standstillStdDeg);
+  h.number("encoder_offset_deg", &s->encoder.offsetDeg);
+  h.number("encoder_flicker_hold_s", &s->encoder.flickerHoldS);
+}
+
+void applyRun(HeaderApplier& h, Scenario* s) {
+  h.number("compensation_a", &s->compensationA);
+  h.number("theta0_deg", &s->theta0Deg);
+  h.number("omega0_deg_s", &s->omega0DegS);
+  h.custom("phi0_a", QStringLiteral("default or a finite number"), [&](const QString& v) {
+    if (v == QLatin1String("default")) {
+      s->phi0A.reset();
+      return true;
+    }
+    bool ok = false;
+    const double phi = v.toDouble(&ok);
+    if (ok && std::isfinite(phi)) s->phi0A = phi;
+    return ok && std::isfinite(phi);
+  });
+  h.number("setpoint_deg", &s->setpointDeg);
+  h.number("duration_s", &s->durationS);
+  h.custom("seed", QStringLiteral("a non-negative integer"), [&](const QString& v) {
+    bool ok = false;
+    s->seed = v.toULongLong(&ok);
+    return ok;
+  });
+  h.custom("sample_time_s", QStringLiteral("0.01 (T_s)"), [](const QString& v) {
+    bool ok = false;
+    return v.toDouble(&ok) == kSampleTimeS && ok;
+  });
+}
+
+struct HeaderLine {
+  QString error;
+  QString key;
+  QString value;
+};
+
+HeaderLine parseHeaderLine(QByteArrayView line) {
+  // "# key: value"; the value is one CSV field.
+  if (!line.startsWith("# ")) return {QStringLiteral("header line must start with '# '"), {}, {}};
+  const qsizetype colon = line.indexOf(':');
+  if (colon < 0) return {QStringLiteral("header line has no ':'"), {}, {}};
+  const QByteArrayView key = line.sliced(2, colon - 2);
+  if (key.isEmpty()) return {QStringLiteral("header line has an empty key"), {}, {}};
+  for (char c : key)
+    if (!(std::islower(static_cast<unsigned char>(c)) ||
+          std::isdigit(static_cast<unsigned char>(c)) || c == '_'))
+      return {
+          QStringLiteral("header key '%1' is not [a-z0-9_]").arg(QString::fromUtf8(key)), {}, {}};
+  QByteArrayView rest = line.sliced(colon + 1);
+  if (rest.startsWith(' ')) rest = rest.sliced(1);
+  std::vector<QByteArray> fields;
+  if (rest.startsWith('"')) {
+    if (QString why = splitFields(rest, &fields); !why.isEmpty() || fields.size() != 1)
+      return {QStringLiteral("header value: ") +
+                  (why.isEmpty() ? QStringLiteral("not one field") : why),
+              {},
+              {}};
+  } else {
+    fields.push_back(rest.toByteArray());
+  }
+  return {{}, QString::fromUtf8(key), QString::fromUtf8(fields.front())};
+}
+
+Metrics recompute(const std::vector<Sample>& samples, const Scenario& s,
+                  const QHash<QString, QString>& values, double currentLimitA) {
+  const double lastEndS = samples.back().tS + kSampleTimeS;
+  const bool hasDuration = values.contains(QStringLiteral("duration_s"));
+  // A file cut short (a crashed live log) is judged over what it holds.
+  const double durationS = hasDuration && lastEndS >= s.durationS - 1e-6 ? s.durationS : lastEndS;
+  MetricsAccumulator metrics(durationS);
+  int mode = 1;
+  for (const Sample& x : samples) {
+    const int jumps = x.mode != mode ? 1 : 0;
+    mode = x.mode;
+    const double compensation = s.compensationA * std::cos(x.thetaMeasDeg * kPi / 180.0);
+    metrics.add(x.tS, x.setpointDeg - x.thetaMeasDeg,
+                saturate(x.currentA + compensation, currentLimitA), jumps);
+  }
+  Metrics m = metrics.finish();
+  bool ok = false;
+  const int headerJumps = values.value(QStringLiteral("jumps")).toInt(&ok);
+  if (ok && headerJumps >= 0) m.jumps = headerJumps;
+  return m;
+}
+
+// The scenario of a header; on error, *failedKey names the key.
+QString applyHeader(const CsvHeader& header, Scenario* out, QString* failedKey) {
+  const QHash<QString, QString> values = headerMap(header);
+  QString error;
+  HeaderApplier h(values, &error);
+  Scenario s;
+  applyController(h, values, &s);
+  applyPlant(h, &s);
+  applyRun(h, &s);
+  *failedKey = h.failedKey();
+  if (error.isEmpty()) *out = std::move(s);
+  return error;
+}
+
+qsizetype headerLineOf(const std::vector<std::pair<QString, qsizetype>>& lines,
+                       const QString& key) {
+  for (const auto& [k, line] : lines)
+    if (k == key) return line;
+  return 1;
+}
+
+}  // namespace
+
+std::optional<QString> CsvReadResult::value(const QString& key) const {
+  for (const auto& [k, v] : header)
+    if (k == key) return v;
+  return std::nullopt;
+}
+
+QString scenarioFromCsvHeader(const CsvHeader& header, Scenario* out) {
+  QString failedKey;
+  return applyHeader(header, out, &failedKey);
+}
+
+CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
+  const QString prefix = name.isEmpty() ? QString() : name + QLatin1Char(' ');
+  auto failAt = [&](qsizetype lineNo, const QString& why) {
+    CsvReadResult r;
+    r.error = prefix + QStringLiteral("line %1: %2").arg(lineNo).arg(why);
+    return r;
+  };
+  CsvReadResult result;
+  const QStringList columns = expectedColumns();
+  qsizetype fieldCount = -1;  // set by the column row
+  std::vector<QByteArray> fields;
+  std::vector<std::pair<QString, qsizetype>> headerLines;  // key, line number
+  qsizetype lineNo = 0;
+  qsizetype pos = 0;
+  while (pos < bytes.size()) {
+    ++lineNo;
+    qsizetype end = bytes.indexOf('\n', pos);
+    const qsizetype next = end < 0 ? bytes.size() : end + 1;
+    if (end < 0) end = bytes.size();
+    QByteArrayView line(bytes.constData() + pos, end - pos);
+    pos = next;
+    if (line.endsWith('\r')) line.chop(1);
+    if (line.isEmpty()) {
+      if (pos >= bytes.size()) break;  // a final line break
+      return failAt(lineNo, QStringLiteral("empty line"));
+    }
+    if (fieldCount < 0) {
+      if (line.startsWith('#')) {
+        HeaderLine h = parseHeaderLine(line);
+        if (!h.error.isEmpty()) return failAt(lineNo, h.error);
+        headerLines.emplace_back(h.key, lineNo);
+        result.header.emplace_back(std::move(h.key), std::move(h.value));
+        continue;
+      }
+      if (QString why = splitFields(line, &fields); !why.isEmpty()) return failAt(lineNo, why);
+      if (std::all_of(fields.begin(), fields.end(), [](const QByteArray& f) {
+            bool ok = false;
+            f.toDouble(&ok);
+            return ok;
+          }))
+        return failAt(
+            lineNo,
+            QStringLiteral("missing column row (expected %1)").arg(QLatin1String(kCsvColumns)));
+      for (int c = 0; c < kSampleColumns; ++c) {
+        const QString got =
+            c < static_cast<int>(fields.size()) ? QString::fromUtf8(fields[size_t(c)]) : QString();
+        if (got != columns[c])
+          return failAt(lineNo, QStringLiteral("column %1 is '%2', expected '%3' (columns: %4)")
+                                    .arg(c + 1)
+                                    .arg(got, columns[c], QLatin1String(kCsvColumns)));
+      }
+      fieldCount = static_cast<qsizetype>(fields.size());
+      continue;
+    }
+    if (QString why = splitFields(line, &fields); !why.isEmpty()) return failAt(lineNo, why);
+    if (static_cast<qsizetype>(fields.size()) != fieldCount)
+      return failAt(lineNo,
+                    QStringLiteral("%1 fields, expected %2").arg(fields.size()).arg(fieldCount));
+    double v[kSampleColumns - 1];
+    for (int c = 0; c < kSampleColumns - 1; ++c) {
+      const QByteArray& f = fields[size_t(c)];
+      if (!parseDouble(f, &v[c]))
+        return failAt(
+            lineNo,
+            QStringLiteral("%1 = '%2' is not a number").arg(columns[c], QString::fromUtf8(f)));
+      if (!std::isfinite(v[c]))
+        return failAt(
+            lineNo,
+            QStringLiteral("%1 = '%2' is not finite").arg(columns[c], QString::fromUtf8(f)));
+    }
+    bool ok = false;
+    const int mode = fields[kSampleColumns - 1].toInt(&ok);
+    if (!ok)
+      return failAt(lineNo, QStringLiteral("s = '%1' is not an integer")
+                                .arg(QString::fromUtf8(fields[kSampleColumns - 1])));
+    if (!result.samples.empty() && !(v[0] > result.samples.back().tS))
+      return failAt(lineNo, QStringLiteral("t_s = %1 does not increase (previous %2)")
+                                .arg(csvNumber(v[0]), csvNumber(result.samples.back().tS)));
+    result.samples.push_back({v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], mode});
+  }
+  if (fieldCount < 0) return failAt(lineNo + 1, QStringLiteral("missing column row (end of file)"));
+  if (result.samples.empty()) return failAt(lineNo + 1, QStringLiteral("no data rows"));
+
+  QString failedKey;
+  if (QString why = applyHeader(result.header, &result.scenario, &failedKey); !why.isEmpty())
+    return failAt(headerLineOf(headerLines, failedKey), why);
+  const QHash<QString, QString> values = headerMap(result.header);
+  double currentLimitA = kCurrentLimitA;
+  QString error;
+  HeaderApplier limit(values, &error);
+  limit.number("current_limit_a", &currentLimitA);
+  if (!error.isEmpty()) return failAt(headerLineOf(headerLines, limit.failedKey()), error);
+  result.metrics = recompute(result.samples, result.scenario, values, currentLimitA);
+  return result;
+}
+
+CsvReadResult readRunCsv(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    CsvReadResult r;
+    r.error = QStringLiteral("cannot read ") + path + QStringLiteral(": ") + file.errorString();
+    return r;
+  }
+  return parseRunCsv(file.readAll(), path);
+}
+
+}  // namespace ps

@@ -1,0 +1,130 @@
+#pragma once
+// The ELMO SimplIQ serial protocol (RS-232, Table I), as a pure codec: commands out, bytes in,
+// typed replies out. No I/O, no Qt, no threads, so it is unit tested and fuzzed on its own.
+// Every protocol fact lives here (design.md §6; SimplIQ Command Reference, EC and MF pages):
+//  - a command is two upper-case letters, an optional [index], an optional =value, then ';';
+//  - with echo on (the default, EO=1) the drive echoes every character of the command, then
+//    sends the value (empty for an assignment) and ';': "IQ;" → "IQ;0.25;", "MO=1;" → "MO=1;;";
+//    with EO=0 only the value and ';' come back;
+//  - a '?' before a terminator means the command failed (the drive may put a binary error code
+//    before it, and may send it in place of the echo's ';'); the reason is then read with EC
+//    (a binary code of 59 would read as ';' and is not recoverable from the reply itself);
+//  - the drive's buffer holds 256 bytes (Table I): a longer reply is treated as garbage.
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ps {
+
+struct ElmoCommand {
+  std::string mnemonic;         // two upper-case letters: "TC"
+  std::optional<int> index;     // [index], 0..ElmoCodec::kMaxIndex
+  std::optional<double> value;  // =value, finite, |value| <= ElmoCodec::kMaxAbsValue
+};
+
+struct ElmoEncoded {
+  std::string text;   // "TC=0.25;" when ok
+  std::string error;  // why the command was refused; empty when ok
+  [[nodiscard]] bool ok() const { return error.empty(); }
+};
+
+template <typename T>
+struct ElmoDecoded {
+  T value{};
+  std::string error;  // empty when ok
+  [[nodiscard]] bool ok() const { return error.empty(); }
+};
+
+struct ElmoStatusRegister {  // SR
+  std::uint32_t raw = 0;
+  bool problem = false;       // bit 0: the drive reports a problem
+  bool motorOn = false;       // bit 4
+  bool faultLatched = false;  // bit 6: a motor fault is latched (read MF)
+};
+
+struct ElmoMotorFault {  // MF: latched until the next MO=1
+  std::uint32_t raw = 0;
+  std::string text;  // "no fault", the known reasons, or the unknown bits in hex
+};
+
+struct ElmoErrorCode {  // EC
+  int code = 0;
+  std::string text;
+};
+
+enum class ElmoReplyStatus {
+  kOk,            // value holds the reply (empty for an assignment)
+  kFailed,        // the drive answered '?': query EC for the reason
+  kEchoMismatch,  // the echo is not the command sent (value: what was echoed)
+  kOverflow,      // more than 256 bytes without ';': discarded up to the next ';'
+  kUnsolicited,   // data while no command was pending
+};
+
+struct ElmoReply {
+  ElmoReplyStatus status = ElmoReplyStatus::kOk;
+  std::string command;  // the command this answers ("IQ;"); empty for unsolicited data
+  std::string value;    // kOk: the value; kFailed: what preceded the '?'; kUnsolicited: the data
+  std::string message;  // empty for kOk; otherwise what went wrong, for an operator
+  [[nodiscard]] bool ok() const { return status == ElmoReplyStatus::kOk; }
+};
+
+class ElmoCodec {
+ public:
+  static constexpr std::size_t kDriveBufferBytes = 256;  // Table I
+  static constexpr std::size_t kMaxCommandBytes = 64;
+  static constexpr int kMaxIndex = 9999;
+  static constexpr double kMaxAbsValue = 1e9;
+  static constexpr int kValueDecimals = 6;  // "." decimal whatever the locale
+  static constexpr char kTerminator = ';';
+  static constexpr char kFailMark = '?';
+
+  static constexpr std::string_view kQueryCurrent = "IQ;";    // active current, A
+  static constexpr std::string_view kQueryStatus = "SR;";     // status register
+  static constexpr std::string_view kQueryFault = "MF;";      // motor fault reason
+  static constexpr std::string_view kQueryErrorCode = "EC;";  // why the last command failed
+  static constexpr std::string_view kQueryVersion = "VR;";    // firmware version (identify)
+
+  [[nodiscard]] static ElmoEncoded encode(const ElmoCommand& command);
+  [[nodiscard]] static ElmoEncoded query(std::string_view mnemonic,
+                                         std::optional<int> index = std::nullopt);
+  [[nodiscard]] static ElmoEncoded assign(std::string_view mnemonic, double value,
+                                          std::optional<int> index = std::nullopt);
+  [[nodiscard]] static ElmoEncoded torque(double currentA);  // "TC=<A>;"
+  // Empty when text is exactly one well-formed command (as encode() writes them).
+  [[nodiscard]] static std::string validateCommandText(std::string_view text);
+  // Fixed notation, at most kValueDecimals decimals, no trailing zeros, "." decimal point.
+  // The caller checked the value is finite and within kMaxAbsValue.
+  [[nodiscard]] static std::string formatNumber(double value);
+
+  // Torque mode start-up and the safe stop, as the commands to send in order.
+  [[nodiscard]] static std::vector<std::string> startupSequence();   // MO=0; UM=1; MO=1; TC=0;
+  [[nodiscard]] static std::vector<std::string> safeStopSequence();  // TC=0; MO=0;
+
+  // Typed views of a kOk reply; an error when the reply failed, answers another command, or
+  // does not parse.
+  [[nodiscard]] static ElmoDecoded<double> decodeNumber(const ElmoReply& reply);
+  [[nodiscard]] static ElmoDecoded<double> decodeCurrentA(const ElmoReply& reply);  // IQ
+  [[nodiscard]] static ElmoDecoded<ElmoStatusRegister> decodeStatusRegister(
+      const ElmoReply& reply);                                                                // SR
+  [[nodiscard]] static ElmoDecoded<ElmoMotorFault> decodeMotorFault(const ElmoReply& reply);  // MF
+  [[nodiscard]] static ElmoDecoded<ElmoErrorCode> decodeErrorCode(const ElmoReply& reply);    // EC
+  // The binary error code some firmware puts before the '?' of a failed reply (one byte);
+  // nullopt when there is none. EC gives the same code in ASCII and stays the reliable way.
+  [[nodiscard]] static std::optional<int> inlineErrorCode(const ElmoReply& failed);
+  // Empty when the drive accepted an assignment; otherwise why not.
+  [[nodiscard]] static std::string decodeAssignment(const ElmoReply& reply);
+
+  [[nodiscard]] static ElmoStatusRegister statusFromBits(std::uint32_t bits);
+  [[nodiscard]] static std::string motorFaultText(std::uint32_t bits);
+  [[nodiscard]] static std::string errorCodeText(int code);
+  // Received bytes shown to a person: in quotes, printable ASCII as is, others as \xNN, at
+  // most 48 bytes.
+  [[nodiscard]] static std::string quoteBytes(std::string_view bytes);
+  // "drive refused MO=1;: mode cannot be started - bad initialization data (EC 7)"
+  [[nodiscard]] static std::string failureText(const ElmoReply& failed, int errorCode);
+};
+
+}  // namespace ps

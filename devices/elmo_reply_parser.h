@@ -1,0 +1,54 @@
+#pragma once
+// Incremental parser of the ELMO drive's replies (the protocol facts are in elmo_codec.h).
+#include <cstddef>
+#include <deque>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "elmo_codec.h"
+
+namespace ps {
+
+// Incremental reply parser: tell it each command as it is written (expect), feed it whatever
+// each read returned (a byte, half a reply, several replies); it hands back the replies in the
+// order the commands were sent. After an echo mismatch or an overflow the link is not to be
+// trusted: the caller faults, and reset()s before talking to the drive again.
+class ElmoReplyParser {
+ public:
+  static constexpr std::size_t kMaxPending = 32;
+
+  explicit ElmoReplyParser(bool echoEnabled = true) : m_echo(echoEnabled) {}
+
+  // Queues a command about to be written; an error (nothing queued) when it is not a
+  // well-formed command or too many are pending.
+  [[nodiscard]] std::string expect(std::string_view commandText);
+  [[nodiscard]] std::vector<ElmoReply> feed(std::string_view bytes);
+  void reset();  // forget pending commands and any partial reply; the echo mode stays
+
+  // A successful EO=0 / EO=1 switches the mode by itself; set it when the drive's is known.
+  void setEchoEnabled(bool enabled) { m_echo = enabled; }
+  [[nodiscard]] bool echoEnabled() const { return m_echo; }
+  [[nodiscard]] std::size_t pendingCount() const { return m_pending.size(); }
+  // Bytes of the current, unfinished reply (never more than kDriveBufferBytes).
+  [[nodiscard]] std::size_t bufferedBytes() const { return m_replyBytes; }
+
+ private:
+  enum class Phase { kStart, kEcho, kEchoTail, kMismatch, kValue, kUnsolicited, kDiscard };
+
+  void consume(char c, std::vector<ElmoReply>& out);
+  void finishValue(std::vector<ElmoReply>& out);
+  void mismatch(std::vector<ElmoReply>& out);
+  void complete(ElmoReplyStatus status, std::string message, std::vector<ElmoReply>& out);
+  void discard(int terminators);
+
+  std::deque<std::string> m_pending;
+  bool m_echo;
+  Phase m_phase = Phase::kStart;
+  std::size_t m_echoPos = 0;  // characters of the echo matched so far
+  std::string m_text;         // echo tail, value or unsolicited data
+  std::size_t m_replyBytes = 0;
+  int m_discardTerminators = 0;
+};
+
+}  // namespace ps

@@ -1,0 +1,46 @@
+#pragma once
+// The live log of a session streamed to disk in the CSV format of design.md §7 (the header and
+// rows of csv_log.h): rows are buffered in memory and written and flushed once a second, so a
+// crash loses at most the last second and the loop never writes more than once a second.
+#include <QByteArray>
+#include <QFile>
+#include <QString>
+#include <chrono>
+
+#include "csv_log.h"
+
+namespace ps {
+
+class LiveLog {
+ public:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::milliseconds kFlushInterval{1000};
+
+  LiveLog() = default;
+  ~LiveLog();  // flushes and closes
+  LiveLog(const LiveLog&) = delete;
+  LiveLog& operator=(const LiveLog&) = delete;
+
+  // Creates (or truncates) `path` and writes the header and column row at once; an error
+  // message, empty on success. An open log is closed first.
+  [[nodiscard]] QString open(const QString& path, const CsvHeader& header);
+  void append(const Sample& sample);
+  // Writes and flushes what is buffered once kFlushInterval has passed since the last write.
+  // An error message (the log is then closed), empty otherwise.
+  [[nodiscard]] QString flushIfDue(Clock::time_point now);
+  [[nodiscard]] QString flush();
+  void close();
+
+  [[nodiscard]] bool isOpen() const { return m_file.isOpen(); }
+  [[nodiscard]] QString path() const { return m_file.fileName(); }
+  [[nodiscard]] long long rowsWritten() const { return m_rowsWritten; }
+
+ private:
+  QFile m_file;
+  QByteArray m_buffer;
+  long long m_rowsBuffered = 0;
+  long long m_rowsWritten = 0;
+  Clock::time_point m_lastWrite{};
+};
+
+}  // namespace ps
