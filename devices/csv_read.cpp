@@ -7,8 +7,6 @@
 #include <cmath>
 #include <functional>
 
-#include "control/controller.h"
-
 namespace ps {
 
 namespace {
@@ -248,7 +246,7 @@ HeaderLine parseHeaderLine(QByteArrayView line) {
 }
 
 Metrics recompute(const std::vector<Sample>& samples, const Scenario& s,
-                  const QHash<QString, QString>& values, double currentLimitA) {
+                  const QHash<QString, QString>& values) {
   const double lastEndS = samples.back().tS + kSampleTimeS;
   const bool hasDuration = values.contains(QStringLiteral("duration_s"));
   // A file cut short (a crashed live log) is judged over what it holds.
@@ -258,9 +256,8 @@ Metrics recompute(const std::vector<Sample>& samples, const Scenario& s,
   for (const Sample& x : samples) {
     const int jumps = x.mode != mode ? 1 : 0;
     mode = x.mode;
-    const double compensation = s.compensationA * std::cos(x.thetaMeasDeg * kPi / 180.0);
     metrics.add(x.tS, x.setpointDeg - x.thetaMeasDeg,
-                saturate(x.currentA + compensation, currentLimitA), jumps);
+                driveCurrentA(x.currentA, s.compensationA, x.thetaMeasDeg), jumps);
   }
   Metrics m = metrics.finish();
   bool ok = false;
@@ -390,12 +387,7 @@ CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
   if (QString why = applyHeader(result.header, &result.scenario, &failedKey); !why.isEmpty())
     return failAt(headerLineOf(headerLines, failedKey), why);
   const QHash<QString, QString> values = headerMap(result.header);
-  double currentLimitA = kCurrentLimitA;
-  QString error;
-  HeaderApplier limit(values, &error);
-  limit.number("current_limit_a", &currentLimitA);
-  if (!error.isEmpty()) return failAt(headerLineOf(headerLines, limit.failedKey()), error);
-  result.metrics = recompute(result.samples, result.scenario, values, currentLimitA);
+  result.metrics = recompute(result.samples, result.scenario, values);
   return result;
 }
 

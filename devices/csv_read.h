@@ -23,8 +23,8 @@ struct CsvReadResult {
   CsvHeader header;  // in file order, values unquoted
   std::vector<Sample> samples;
   // Recomputed from the samples with MetricsAccumulator exactly as the runner computes them:
-  // error = θ_d − θ_meas; drive current = saturate(u + compensation_a·cos θ_meas,
-  // current_limit_a); duration = the header's duration_s (else last t + T_s). Jumps: the
+  // error = θ_d − θ_meas; drive current = driveCurrentA(u, compensation_a, θ_meas); duration =
+  // the header's duration_s (else, or when the rows end sooner, last t + T_s). Jumps: the
   // header's `jumps` when present (a reset PID's repeated jumps of one kind leave the s column
   // unchanged), else the number of changes of s, starting from s = 1.
   Metrics metrics;

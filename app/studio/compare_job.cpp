@@ -6,7 +6,7 @@
 #include "paper_compare.h"
 #include "presets.h"
 
-Q_LOGGING_CATEGORY(lcCompare, "ps.studio.compare")
+Q_LOGGING_CATEGORY(lcCompare, "ps.studio.compare", QtInfoMsg)
 
 namespace ps {
 

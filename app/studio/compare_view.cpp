@@ -31,7 +31,8 @@ namespace {
 
 // The same bound as the CLI's --seed: seeds stay exact in JSON reports.
 constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 53) - 1;
-constexpr int kPanelHeightPx = 300;
+constexpr int kMinFigureHeightPx = 300;
+constexpr int kMinPanelHeightPx = 190;  // a panel still shows its ticks and labels
 
 struct ScenarioChoice {
   const char* name;
@@ -142,12 +143,13 @@ void CompareView::buildUi() {
   controls->addWidget(m_status);
 
   m_figure = new QCustomPlot(this);
-  m_figure->setMinimumHeight(kPanelHeightPx);
+  m_figure->setMinimumHeight(kMinFigureHeightPx);
   m_table = new QTableView(this);
   m_table->setModel(m_store);
   m_table->setSortingEnabled(true);
   m_table->setSelectionBehavior(QAbstractItemView::SelectRows);
   m_table->setAlternatingRowColors(true);
+  m_table->setWordWrap(false);
   m_table->verticalHeader()->setVisible(false);
   m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   m_table->horizontalHeader()->setStretchLastSection(true);
@@ -286,7 +288,7 @@ void CompareView::onFinished(const CompareOutcome& outcome) {
           .arg(first.durationS)
           .arg(QString::fromStdString(first.plantPreset))
           .arg(first.encoder.noiseEnabled ? QString() : tr(" · noise-free encoder"));
-  m_figure->setMinimumHeight(std::max(kPanelHeightPx, rows * kPanelHeightPx * 3 / 4));
+  m_figure->setMinimumHeight(std::max(kMinFigureHeightPx, rows * kMinPanelHeightPx));
   plotRunGrid(*m_figure, panels, style);
   m_panels = n;
   setRunning(false);
@@ -314,14 +316,13 @@ QString CompareView::exportFigure(const QString& path) {
 }
 
 void CompareView::fitTable() {
-  const int rows = std::max(1, m_store->rowCount());
-  const int rowHeight = m_table->verticalHeader()->defaultSectionSize();
-  const int tableHeight = m_table->horizontalHeader()->sizeHint().height() + rows * rowHeight +
-                          2 * m_table->frameWidth() +
+  m_table->resizeRowsToContents();
+  const int tableHeight = m_table->horizontalHeader()->height() +
+                          m_table->verticalHeader()->length() + 2 * m_table->frameWidth() +
                           m_table->horizontalScrollBar()->sizeHint().height();
   const int total = m_splitter->height();
-  if (total > tableHeight + kPanelHeightPx)
-    m_splitter->setSizes({total - tableHeight, tableHeight});
+  const int figureHeight = std::max(m_figure->minimumHeight(), total - tableHeight);
+  if (total > figureHeight) m_splitter->setSizes({figureHeight, total - figureHeight});
 }
 
 void CompareView::setRunning(bool running) {

@@ -217,8 +217,11 @@ void validate(Reader& r, const SessionSettings& s) {
   if (!s.limits.contains(s.scenario.setpointDeg))
     return r.fail(QStringLiteral("setpoint_deg"),
                   QStringLiteral("%1 is outside the soft limits").arg(s.scenario.setpointDeg));
-  if (s.runDurationS < kSampleTimeS || s.runDurationS > 24.0 * 3600.0)
-    return r.fail(QStringLiteral("run_duration_s"), QStringLiteral("must be 0.01 s .. 24 h"));
+  if (s.runDurationS < kSampleTimeS || s.runDurationS > kMaxRunDurationS)
+    return r.fail(QStringLiteral("run_duration_s"),
+                  QStringLiteral("must be 0.01 .. %1 s").arg(kMaxRunDurationS));
+  // The session's own check last, so the config accepts exactly what the session accepts.
+  if (QString why = s.validate(); !why.isEmpty()) r.fail(QStringLiteral("settings"), why);
 }
 
 }  // namespace

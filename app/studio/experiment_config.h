@@ -3,14 +3,17 @@
 // gains, reset parameters and tuning, PID options, plant preset name and every plant parameter,
 // encoder noise, payload, compensation, initial conditions, setpoint, seed, soft limits, run
 // duration, pacing) as JSON with "format": "positioner-studio-experiment" and "version": 1.
+// The live log path is not saved (it belongs to the machine, not to the experiment): a loaded
+// config has an empty liveLogPath, i.e. the session's default; keep your own when applying.
 //
 // Loading is strict: every key must be present with the right JSON type, no unknown keys
 // (a typo is an error, not a silently kept default), numbers finite, the seed a non-negative
 // integer, the controller and pacing known names, the plant preset in the built-in catalog, the
 // scenario valid (Scenario::validate: Assumption 1 for the selected controller, plant, encoder,
 // angles, duration), the PID and cascade gains valid even when another controller is selected,
-// soft limits min < max. The first problem is returned as one line naming the key
-// ("controller.gains.kd: …") and nothing is returned with it.
+// soft limits min < max inside ±90°, the setpoint inside them, the run duration up to
+// kMaxRunDurationS, and last SessionSettings::validate(). The first problem is returned as one
+// line naming the key ("controller.gains.kd: …") and nothing is returned with it.
 #include <QByteArray>
 #include <QString>
 #include <optional>

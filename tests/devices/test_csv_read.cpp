@@ -119,6 +119,20 @@ class TestCsvRead : public QObject {
     QCOMPARE(g.durationS, s.durationS);
   }
 
+  void liveLogFormatIsRead() {
+    // The session's streamed log: the settings header without metrics, then the rows.
+    const ps::Scenario s = shortScenario(ps::ControllerKind::kSwitching);
+    const ps::RunResult run = ps::runScenario(s);
+    QByteArray bytes;
+    ps::appendCsvHeader(bytes, ps::settingsCsvHeader(s));
+    for (const ps::Sample& x : run.log) ps::appendCsvRow(bytes, x);
+    const ps::CsvReadResult read = ps::parseRunCsv(bytes, QStringLiteral("live.csv"));
+    QVERIFY2(read.ok(), qPrintable(read.error));
+    QVERIFY(!read.value("settled"));
+    QCOMPARE(read.samples.size(), run.log.size());
+    compareMetrics(read.metrics, run.metrics);  // jumps counted from s
+  }
+
   void lfLineEndsAndNoFinalBreakAreAccepted() {
     QByteArray lf = validFile().replace("\r\n", "\n");
     lf.chop(1);

@@ -72,7 +72,7 @@ class TestCompare : public QObject {
     QFETCH(double, durationS);
     const QJsonArray cli = cliCompareRuns({"--scenario", "fig8", "--seed", QString::number(seed),
                                            "--duration", QString::number(durationS)});
-    QCOMPARE(cli.size(), 4);
+    QVERIFY2(cli.size() == 4, "positioner-cli compare --json gave no 4 runs (is it built?)");
     const ps::CompareOutcome outcome = runJob(fig8(seed, durationS));
     QCOMPARE(outcome.results.size(), std::size_t(4));
     QVERIFY(!outcome.cancelled);

@@ -171,7 +171,7 @@ class TestExperimentConfig : public QObject {
     QTest::newRow("unknown pacing")
         << "pacing" << QJsonValue("warp") << "pacing: unknown pacing 'warp'";
     QTest::newRow("run duration") << "run_duration_s" << QJsonValue(0.0)
-                                  << "run_duration_s: must be 0.01 s .. 24 h";
+                                  << "run_duration_s: must be 0.01 .. 3600 s";
     QTest::newRow("other version")
         << "version" << QJsonValue(2) << "version: 2 is not supported (expected 1)";
     QTest::newRow("other format") << "format" << QJsonValue("presets")
