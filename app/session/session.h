@@ -78,10 +78,12 @@ struct LoopStatus {
 };
 
 // The session keeps the newest finished runs, at most kMaxKeptRuns and at most
-// kMaxKeptRunSamples log samples in all (≈36 MB), dropping the oldest first; the newest run is
-// always kept. Everything older is in the live log on disk.
-inline constexpr int kMaxKeptRuns = 16;
-inline constexpr std::size_t kMaxKeptRunSamples = 500000;
+// kMaxKeptRunSamples log samples in all (≈7 MB), dropping the oldest first; the newest run is
+// always kept. Everything older is in the live log on disk. The studio's run list holds its own
+// copies (RunStore), so this is only a short history for API users; the 8 h memory budget of
+// docs/performance.md counts both.
+inline constexpr int kMaxKeptRuns = 4;
+inline constexpr std::size_t kMaxKeptRunSamples = 100000;
 
 class Session : public QObject {
   Q_OBJECT

@@ -5,7 +5,7 @@
 // Bounded memory: every run keeps its metrics and settings, but only the newest kDefaultMaxLogs
 // runs (and at most kDefaultMaxLogSamples samples over all of them) keep their log; older logs
 // are dropped oldest first (the newest run's log is always kept). A 150 s run is 15 000 samples
-// × 72 B ≈ 1.1 MB, so the default budget is ≈ 22 MB for twenty such runs, 72 MB at most. Rows
+// × 72 B ≈ 1.1 MB, so the default budget is ≈ 22 MB: twenty such runs, and never more. Rows
 // beyond kDefaultMaxRows are removed oldest first (≈ 1 kB each).
 //
 // Logs are shared, immutable vectors: a plot may keep drawing a log after the store dropped it.
@@ -66,7 +66,7 @@ class RunStore : public QAbstractTableModel {
   static constexpr int kSortRole = Qt::UserRole;       // the raw number (or text) a column sorts by
   static constexpr int kRunIdRole = Qt::UserRole + 1;  // StoredRun::id of the row, any column
   static constexpr int kDefaultMaxLogs = 20;
-  static constexpr std::size_t kDefaultMaxLogSamples = 1'000'000;
+  static constexpr std::size_t kDefaultMaxLogSamples = 300'000;
   static constexpr int kDefaultMaxRows = 10'000;
 
   explicit RunStore(QObject* parent = nullptr);
