@@ -9,27 +9,17 @@
 #include <QtTest>
 
 #include <cmath>
+#include "process_support.h"
 #include "test_support.h"
 
 #include "control/controller.h"
 
 namespace {
 
-struct CliResult {
-  int exitCode = -1;
-  QString out;
-  QString err;
-};
+using CliResult = ps::test::ProcessResult;
 
 CliResult cli(const QStringList& args) {
-  QProcess p;
-  p.start(QStringLiteral(POSITIONER_CLI), args);
-  CliResult r;
-  if (!p.waitForFinished(300000) || p.exitStatus() != QProcess::NormalExit) return r;
-  r.exitCode = p.exitCode();
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
+  return ps::test::runProcess(QStringLiteral(POSITIONER_CLI), args);
 }
 
 QJsonArray jsonRuns(const QStringList& args) {

@@ -10,25 +10,16 @@
 #include <QtTest>
 #include <cmath>
 
+#include "process_support.h"
 #include "test_support.h"
 
 namespace {
 
-struct CliResult {
-  int exitCode = -1;
-  QString out;
-  QString err;
-};
+using CliResult = ps::test::ProcessResult;
 
 CliResult cli(const QStringList& args) {
-  QProcess p;
-  p.start(QStringLiteral(POSITIONER_CLI), QStringList{"identify"} + args);
-  CliResult r;
-  if (!p.waitForFinished(120000) || p.exitStatus() != QProcess::NormalExit) return r;
-  r.exitCode = p.exitCode();
-  r.out = QString::fromUtf8(p.readAllStandardOutput());
-  r.err = QString::fromUtf8(p.readAllStandardError());
-  return r;
+  return ps::test::runProcess(QStringLiteral(POSITIONER_CLI), QStringList{"identify"} + args,
+                              120000);
 }
 
 // Twelve points, four below v_s per direction: a quick sweep the fit accepts on the drift-free

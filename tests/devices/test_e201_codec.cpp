@@ -9,18 +9,14 @@
 #include <vector>
 
 #include "biss_crc.h"
+#include "codec_support.h"
 #include "e201_codec.h"
 
 using namespace ps;
 
-template <>
-inline char* QTest::toString(const std::string& s) {
-  return QTest::toString(QByteArray::fromStdString(s));
-}
-
 namespace {
 
-std::string str(const QByteArray& bytes) { return {bytes.constData(), size_t(bytes.size())}; }
+using ps::test::str;
 
 // Reference CRC, independent of the implementation: the remainder of data(x)·x^6 divided by
 // g(x) = x^6 + x + 1, by long division on an explicit list of coefficients.

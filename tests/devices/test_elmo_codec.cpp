@@ -8,19 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "codec_support.h"
 #include "elmo_codec.h"
 #include "elmo_reply_parser.h"
 
 using namespace ps;
 
-template <>
-inline char* QTest::toString(const std::string& s) {
-  return QTest::toString(QByteArray::fromStdString(s));
-}
-
 namespace {
 
-std::string str(const QByteArray& bytes) { return {bytes.constData(), size_t(bytes.size())}; }
+using ps::test::str;
 
 // A recorded session with echo on: start-up, one period (TC, IQ), monitoring (SR, MF).
 const std::vector<std::string> kCommands = {"MO=0;",    "UM=1;", "MO=1;", "TC=0;",

@@ -18,6 +18,7 @@
 #include "plant_panel.h"
 #include "studio_options.h"
 #include "test_support.h"
+#include "widget_support.h"
 
 Q_DECLARE_METATYPE(ps::ControllerKind)
 
@@ -29,18 +30,8 @@ ps::PresetCatalog catalog() {
   return r.catalog;
 }
 
-template <typename W>
-W* child(QWidget* parent, const QString& name) {
-  W* w = parent->findChild<W*>(name);
-  if (!w) qFatal("no child %s", qPrintable(name));
-  return w;
-}
-
-void typeInto(QLineEdit* field, const QString& text) {
-  field->selectAll();
-  QTest::keyClick(field, Qt::Key_Backspace);
-  QTest::keyClicks(field, text);
-}
+using ps::test::child;
+using ps::test::typeInto;
 
 void selectKind(ps::ControllerPanel& panel, ps::ControllerKind kind) {
   auto* combo = child<QComboBox>(&panel, QStringLiteral("controllerKind"));

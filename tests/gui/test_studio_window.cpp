@@ -25,23 +25,14 @@
 #include "run_store.h"
 #include "status_panel.h"
 #include "test_support.h"
+#include "widget_support.h"
 
 namespace {
 
 constexpr int kSettleTimeoutMs = 30000;
 
-template <typename W>
-W* child(QWidget* parent, const QString& name) {
-  W* w = parent->findChild<W*>(name);
-  if (!w) qFatal("no child %s", qPrintable(name));
-  return w;
-}
-
-void typeInto(QLineEdit* field, const QString& text) {
-  field->selectAll();
-  QTest::keyClick(field, Qt::Key_Backspace);
-  QTest::keyClicks(field, text);
-}
+using ps::test::child;
+using ps::test::typeInto;
 
 // A window on the simulated rig, unpaced and noise-free so moves are deterministic.
 std::unique_ptr<ps::MainWindow> makeWindow(bool useSettings = false) {
