@@ -11,6 +11,8 @@
 
 namespace {
 
+using ps::test::compareMetrics;
+
 ps::Scenario shortScenario(ps::ControllerKind kind) {
   const ps::PresetLoadResult presets = ps::loadBuiltinPresets();
   ps::Scenario s =
@@ -19,17 +21,6 @@ ps::Scenario shortScenario(ps::ControllerKind kind) {
   s.durationS = 20.0;
   s.seed = 7;
   return s;
-}
-
-void compareMetrics(const ps::Metrics& got, const ps::Metrics& expected) {
-  QCOMPARE(got.settled, expected.settled);
-  QCOMPARE(got.settlingTimeS.has_value(), expected.settlingTimeS.has_value());
-  if (expected.settlingTimeS) QCOMPARE(*got.settlingTimeS, *expected.settlingTimeS);
-  QCOMPARE(got.finalErrorCounts, expected.finalErrorCounts);
-  QCOMPARE(got.hunting, expected.hunting);
-  QCOMPARE(got.jumps, expected.jumps);
-  QCOMPARE(got.iaeDegS, expected.iaeDegS);
-  QCOMPARE(got.peakCurrentA, expected.peakCurrentA);
 }
 
 // A small valid file, as writeRunCsv lays it out, to corrupt one line at a time.

@@ -13,6 +13,8 @@
 
 namespace {
 
+using ps::test::compareMetrics;
+
 using ps::ControllerKind;
 
 ps::Scenario paperScenario(ControllerKind kind = ControllerKind::kSwitching) {
@@ -91,17 +93,6 @@ bool messageContains(const QSignalSpy& spy, const QString& level, const QString&
   for (const auto& args : spy)
     if (args.at(0).toString() == level && args.at(1).toString().contains(text)) return true;
   return false;
-}
-
-void compareMetrics(const ps::Metrics& live, const ps::Metrics& batch) {
-  QCOMPARE(live.settled, batch.settled);
-  QCOMPARE(live.settlingTimeS.has_value(), batch.settlingTimeS.has_value());
-  if (live.settlingTimeS) QCOMPARE(*live.settlingTimeS, *batch.settlingTimeS);
-  QCOMPARE(live.finalErrorCounts, batch.finalErrorCounts);
-  QCOMPARE(live.hunting, batch.hunting);
-  QCOMPARE(live.jumps, batch.jumps);
-  QCOMPARE(live.iaeDegS, batch.iaeDegS);
-  QCOMPARE(live.peakCurrentA, batch.peakCurrentA);
 }
 
 void compareLogs(const std::vector<ps::Sample>& live, const std::vector<ps::Sample>& batch) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "experiment/metrics.h"
+
 // QVERIFY that |actual − expected| <= tol, printing both with full precision.
 #define PS_NEAR(actual, expected, tol)                            \
   QVERIFY2(std::abs((actual) - (expected)) <= (tol),              \
@@ -15,6 +17,20 @@
                           .arg(double(tol), 0, 'g', 3)))
 
 namespace ps::test {
+
+// Every metric equal, exactly: the same run computed two ways (live and batch, written and read
+// back) must agree to the bit.
+inline void compareMetrics(const Metrics& got, const Metrics& expected) {
+  QCOMPARE(got.settled, expected.settled);
+  QCOMPARE(got.settlingTimeS.has_value(), expected.settlingTimeS.has_value());
+  if (expected.settlingTimeS) QCOMPARE(*got.settlingTimeS, *expected.settlingTimeS);
+  QCOMPARE(got.finalErrorCounts, expected.finalErrorCounts);
+  QCOMPARE(got.hunting, expected.hunting);
+  QCOMPARE(got.jumps, expected.jumps);
+  QCOMPARE(got.iaeDegS, expected.iaeDegS);
+  QCOMPARE(got.peakCurrentA, expected.peakCurrentA);
+}
+
 // Every setting a CSV log's header must carry (design.md §7), then the run's metrics.
 inline constexpr std::initializer_list<const char*> kCsvHeaderKeys = {
     "app",
