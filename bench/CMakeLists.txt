@@ -16,5 +16,8 @@ foreach(name plot loop)
     qt_add_executable(positioner-${name}-bench ${sources})
     target_link_libraries(positioner-${name}-bench PRIVATE positioner_plots positioner_session
                           positioner_devices positioner_bench_support positioner_warnings)
+    if(TARGET positioner_studio_lib)
+      target_link_libraries(positioner-${name}-bench PRIVATE positioner_studio_lib)
+    endif()
   endif()
 endforeach()

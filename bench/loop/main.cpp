@@ -16,6 +16,7 @@
 #include "live_plot.h"
 #include "presets.h"
 #include "session.h"
+#include "session_memory.h"
 #include "simulated_rig.h"
 
 namespace {
@@ -27,6 +28,7 @@ struct Options {
   int periods = 3000;
   int drainHz = 50;
   double moveEveryS = 4.0;
+  double memoryHours = 0.0;  // > 0: the end-to-end session memory bench instead
 };
 
 Options parse(const QApplication& app) {
@@ -37,10 +39,14 @@ Options parse(const QApplication& app) {
                     QStringLiteral("n"), QStringLiteral("3000")});
   parser.addOption({QStringLiteral("drain-hz"), QStringLiteral("GUI drain/replot rate (30-60)."),
                     QStringLiteral("hz"), QStringLiteral("50")});
+  parser.addOption({QStringLiteral("memory-hours"),
+                    QStringLiteral("Instead: session memory over H hours of unpaced loop time."),
+                    QStringLiteral("H"), QStringLiteral("0")});
   parser.process(app);
   Options o;
   o.periods = std::max(100, parser.value(QStringLiteral("periods")).toInt());
   o.drainHz = std::clamp(parser.value(QStringLiteral("drain-hz")).toInt(), 30, 60);
+  o.memoryHours = std::clamp(parser.value(QStringLiteral("memory-hours")).toDouble(), 0.0, 24.0);
   return o;
 }
 
@@ -68,6 +74,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "positioner-loop-bench: %s\n", qPrintable(presets.error));
     return 1;
   }
+  if (options.memoryHours > 0.0)
+    return ps::bench::measureSessionMemory(presets.catalog, options.memoryHours);
   QTemporaryDir dir;
   ps::SessionSettings settings;
   settings.scenario = ps::makeScenario(presets.catalog.paperSetup(), ps::ControllerKind::kSwitching,
