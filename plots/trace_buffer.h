@@ -8,13 +8,16 @@
 // every 4 elements of the level below. Plain C++, no Qt.
 //
 // Memory, with the default limits and 100 Hz samples (16 B a raw sample, 32 B a bucket):
-//   raw      2^17 samples          2 MiB   the last 21.8 min exactly
-//   level 1  2^16 buckets of 4     2 MiB   0.04 s resolution over the last 43.7 min
-//   level 2  2^16 buckets of 16    2 MiB   0.16 s over 2.9 h
-//   level 3  2^16 buckets of 64    2 MiB   0.64 s over 11.7 h
-//   level 4… each 2 MiB at most, 4× coarser and 4× longer; level 8 reaches 1.4 years.
-// An 8 h session fills raw, levels 1 and 2 and 45 000 buckets of level 3 (its vector has grown
-// to 2^16): 8.7 MiB (9.1 MB) a trace, measured; the bound after any time is 2 + 8 × 2 = 18 MiB.
+//   raw      2^17 samples          2 MiB     the last 21.8 min exactly
+//   level 1  2^14 buckets of 4     0.5 MiB   0.04 s resolution over the last 10.9 min
+//   level 2  2^14 buckets of 16    0.5 MiB   0.16 s over 43.7 min
+//   level 3  2^14 buckets of 64    0.5 MiB   0.64 s over 2.9 h
+//   level 4  2^14 buckets of 256   0.5 MiB   2.56 s over 11.7 h
+//   level 5… each 0.5 MiB at most, 4× coarser and 4× longer; level 8 reaches 1.4 years.
+// The levels are short because a live view of hours needs few points (an 8 h span on 1600
+// pixels is 18 s a column) and every run's full log is kept by the run list. An 8 h session
+// fills raw and levels 1–3 and most of level 4: about 4 MiB a trace; the bound after any time
+// is 2 + 8 × 0.5 = 6 MiB.
 #include <cstddef>
 #include <optional>
 #include <vector>
@@ -68,7 +71,7 @@ class BoundedRing {
 
 struct TraceBufferLimits {
   std::size_t rawCapacity = std::size_t{1} << 17;    // raw samples kept
-  std::size_t levelCapacity = std::size_t{1} << 16;  // buckets kept per level
+  std::size_t levelCapacity = std::size_t{1} << 14;  // buckets kept per level
   int levels = 8;                                    // levels of ×4 above the raw samples
 };
 
