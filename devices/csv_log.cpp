@@ -4,6 +4,8 @@
 #include <QLocale>
 #include <QSaveFile>
 
+#include "friction_fields.h"
+
 namespace ps {
 
 namespace {
@@ -64,14 +66,7 @@ void addPlant(HeaderBuilder& h, const Scenario& s) {
   h.add("gravity_a", p.gravityA);
   h.add("friction_scale", p.frictionScale);
   h.add("inertia_a_per_deg_s2", p.inertiaAPerDegS2);
-  h.add("friction_coulomb_a", f.coulombA);
-  h.add("friction_static_a", f.staticA);
-  h.add("friction_viscous_a_per_deg_s", f.viscousAPerDegS);
-  h.add("friction_stribeck_velocity_deg_s", f.stribeckVelocityDegS);
-  h.add("friction_stribeck_exponent", f.stribeckExponent);
-  h.add("friction_dwell_static_forward_a", f.dwellStaticForwardA);
-  h.add("friction_dwell_static_backward_a", f.dwellStaticBackwardA);
-  h.add("friction_dwell_time_constant_s", f.dwellTimeConstantS);
+  for (const FrictionField& field : kFrictionFields) h.add(field.csvKey, f.*field.member);
   h.add("velocity_limit_deg_s", p.velocityLimitDegS);
   h.add("vibration_enabled", p.vibration.enabled);
   h.add("vibration_amplitude_a", p.vibration.amplitudeA);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <functional>
 
+#include "friction_fields.h"
+
 namespace ps {
 
 namespace {
@@ -163,14 +165,7 @@ void applyPlant(HeaderApplier& h, Scenario* s) {
   h.number("gravity_a", &p.gravityA);
   h.number("friction_scale", &p.frictionScale);
   h.number("inertia_a_per_deg_s2", &p.inertiaAPerDegS2);
-  h.number("friction_coulomb_a", &f.coulombA);
-  h.number("friction_static_a", &f.staticA);
-  h.number("friction_viscous_a_per_deg_s", &f.viscousAPerDegS);
-  h.number("friction_stribeck_velocity_deg_s", &f.stribeckVelocityDegS);
-  h.number("friction_stribeck_exponent", &f.stribeckExponent);
-  h.number("friction_dwell_static_forward_a", &f.dwellStaticForwardA);
-  h.number("friction_dwell_static_backward_a", &f.dwellStaticBackwardA);
-  h.number("friction_dwell_time_constant_s", &f.dwellTimeConstantS);
+  for (const FrictionField& field : kFrictionFields) h.number(field.csvKey, &(f.*field.member));
   h.number("velocity_limit_deg_s", &p.velocityLimitDegS);
   h.boolean("vibration_enabled", &p.vibration.enabled);
   h.number("vibration_amplitude_a", &p.vibration.amplitudeA);

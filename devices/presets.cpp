@@ -5,6 +5,8 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 
+#include "friction_fields.h"
+
 namespace ps {
 
 namespace {
@@ -44,14 +46,8 @@ PlantPreset readPlant(Reader& r, const QJsonObject& o, const QString& where) {
   pl.inertiaAPerDegS2 = r.number(o, "inertia_a_per_deg_s2", where);
   const QJsonObject f = r.object(o, "friction", where);
   const QString fw = where + ".friction";
-  pl.friction.coulombA = r.number(f, "coulomb_a", fw);
-  pl.friction.staticA = r.number(f, "static_a", fw);
-  pl.friction.viscousAPerDegS = r.number(f, "viscous_a_per_deg_s", fw);
-  pl.friction.stribeckVelocityDegS = r.number(f, "stribeck_velocity_deg_s", fw);
-  pl.friction.stribeckExponent = r.number(f, "stribeck_exponent", fw);
-  pl.friction.dwellStaticForwardA = r.number(f, "dwell_static_forward_a", fw);
-  pl.friction.dwellStaticBackwardA = r.number(f, "dwell_static_backward_a", fw);
-  pl.friction.dwellTimeConstantS = r.number(f, "dwell_time_constant_s", fw);
+  for (const FrictionField& field : kFrictionFields)
+    pl.friction.*field.member = r.number(f, field.key, fw);
   pl.velocityLimitDegS = r.number(o, "velocity_limit_deg_s", where);
   const QJsonObject v = r.object(o, "vibration", where);
   pl.vibration.enabled = r.boolean(v, "enabled", where + ".vibration");

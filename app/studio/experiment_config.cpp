@@ -6,7 +6,9 @@
 #include <QSaveFile>
 #include <cmath>
 #include <initializer_list>
+#include <vector>
 
+#include "friction_fields.h"
 #include "presets.h"
 
 namespace ps {
@@ -16,6 +18,12 @@ namespace {
 constexpr double kMaxExactInteger = 9007199254740991.0;  // 2^53 − 1
 
 QJsonObject gainsJson(const PidGains& g) { return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}}; }
+
+QJsonObject frictionJson(const FrictionParams& f) {
+  QJsonObject o;
+  for (const FrictionField& field : kFrictionFields) o[QLatin1String(field.key)] = f.*field.member;
+  return o;
+}
 
 // Strict typed access to a JSON tree; the first problem wins and names its key path.
 class Reader {
@@ -28,7 +36,7 @@ class Reader {
 
   // The object at o[key]: every key in `keys` must be there, no other key may be.
   QJsonObject object(const QJsonObject& o, const QString& where,
-                     std::initializer_list<const char*> keys) {
+                     const std::vector<const char*>& keys) {
     for (auto it = o.begin(); it != o.end(); ++it) {
       bool known = false;
       for (const char* k : keys) known = known || it.key() == QLatin1String(k);
@@ -40,7 +48,7 @@ class Reader {
     return o;
   }
   QJsonObject child(const QJsonObject& o, const char* key, const QString& where,
-                    std::initializer_list<const char*> keys) {
+                    const std::vector<const char*>& keys) {
     const QJsonValue v = o.value(QLatin1String(key));
     const QString path = join(where, QLatin1String(key));
     if (!v.isObject()) {
@@ -143,19 +151,11 @@ void readPlant(Reader& r, const QJsonObject& root, Scenario* s) {
   p.gravityA = r.number(o, "gravity_a", w);
   p.frictionScale = r.number(o, "friction_scale", w);
   const QString fw = w + QStringLiteral(".friction");
-  const QJsonObject f =
-      r.child(o, "friction", w,
-              {"coulomb_a", "static_a", "viscous_a_per_deg_s", "stribeck_velocity_deg_s",
-               "stribeck_exponent", "dwell_static_forward_a", "dwell_static_backward_a",
-               "dwell_time_constant_s"});
-  p.friction.coulombA = r.number(f, "coulomb_a", fw);
-  p.friction.staticA = r.number(f, "static_a", fw);
-  p.friction.viscousAPerDegS = r.number(f, "viscous_a_per_deg_s", fw);
-  p.friction.stribeckVelocityDegS = r.number(f, "stribeck_velocity_deg_s", fw);
-  p.friction.stribeckExponent = r.number(f, "stribeck_exponent", fw);
-  p.friction.dwellStaticForwardA = r.number(f, "dwell_static_forward_a", fw);
-  p.friction.dwellStaticBackwardA = r.number(f, "dwell_static_backward_a", fw);
-  p.friction.dwellTimeConstantS = r.number(f, "dwell_time_constant_s", fw);
+  std::vector<const char*> frictionKeys;
+  for (const FrictionField& field : kFrictionFields) frictionKeys.push_back(field.key);
+  const QJsonObject f = r.child(o, "friction", w, frictionKeys);
+  for (const FrictionField& field : kFrictionFields)
+    p.friction.*field.member = r.number(f, field.key, fw);
   p.velocityLimitDegS = r.number(o, "velocity_limit_deg_s", w);
   const QString vw = w + QStringLiteral(".vibration");
   const QJsonObject v = r.child(o, "vibration", w, {"enabled", "amplitude_a", "wavelength_deg"});
@@ -265,14 +265,7 @@ QByteArray experimentConfigToJson(const SessionSettings& settings) {
                     {"inertia_a_per_deg_s2", p.inertiaAPerDegS2},
                     {"gravity_a", p.gravityA},
                     {"friction_scale", p.frictionScale},
-                    {"friction", QJsonObject{{"coulomb_a", f.coulombA},
-                                             {"static_a", f.staticA},
-                                             {"viscous_a_per_deg_s", f.viscousAPerDegS},
-                                             {"stribeck_velocity_deg_s", f.stribeckVelocityDegS},
-                                             {"stribeck_exponent", f.stribeckExponent},
-                                             {"dwell_static_forward_a", f.dwellStaticForwardA},
-                                             {"dwell_static_backward_a", f.dwellStaticBackwardA},
-                                             {"dwell_time_constant_s", f.dwellTimeConstantS}}},
+                    {"friction", frictionJson(f)},
                     {"velocity_limit_deg_s", p.velocityLimitDegS},
                     {"vibration", QJsonObject{{"enabled", p.vibration.enabled},
                                               {"amplitude_a", p.vibration.amplitudeA},
