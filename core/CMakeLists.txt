@@ -22,6 +22,8 @@ add_library(positioner_core STATIC
   experiment/spread.h experiment/spread.cpp
   identification/student_t.h identification/student_t.cpp
   identification/friction_fit.h identification/friction_fit.cpp
+  identification/fit_least_squares.h identification/fit_least_squares.cpp
+  identification/drift_error_model.h identification/drift_error_model.cpp
   identification/velocity_pid.h identification/velocity_pid.cpp
   identification/velocity_sweep.h identification/velocity_sweep.cpp
   identification/sweep_simulation.h identification/sweep_simulation.cpp
