@@ -2,6 +2,8 @@
 
 #include <QFile>
 #include <QTextStream>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "experiment/spread.h"
@@ -65,6 +67,42 @@ QString tableFor(const std::vector<SpreadCaseRuns>& cases, bool bySide) {
           << seconds(o.medianSettlingTrueS) << " | " << QString::number(o.medianJumps, 'f', 0)
           << " |\n";
     }
+  }
+  return md;
+}
+
+// Settled runs and the median settling time per start distance |θ0 − θ_d|: what the spread's
+// overall median is made of.
+QString settlingByStart(const std::vector<SpreadCaseRuns>& cases) {
+  std::vector<double> distances;
+  for (const SpreadRun& r : cases.front().runs) {
+    const double d = std::abs(r.theta0Deg - cases.front().scenario.setpointDeg);
+    if (std::find(distances.begin(), distances.end(), d) == distances.end()) distances.push_back(d);
+  }
+  std::sort(distances.begin(), distances.end());
+  QString md;
+  QTextStream out(&md);
+  out << "| start from θ_d [deg] | [counts] |";
+  for (const SpreadCaseRuns& c : cases) {
+    SpreadCase sc{c.scenario.controller.kind, c.scenario.controller.resetTuning,
+                  c.scenario.payloadNm};
+    out << " " << QString::fromStdString(sc.label()) << ": settled, median [s] |";
+  }
+  out << "\n|---|---|" << QString("---|").repeated(static_cast<int>(cases.size())) << "\n";
+  for (double d : distances) {
+    out << "| " << d << " | " << QString::number(d / kCountDeg, 'f', 0) << " |";
+    for (const SpreadCaseRuns& c : cases) {
+      int runs = 0;
+      std::vector<double> times;
+      for (const SpreadRun& r : c.runs) {
+        if (std::abs(std::abs(r.theta0Deg - c.scenario.setpointDeg) - d) > 1e-12) continue;
+        ++runs;
+        if (r.metrics.settlingTimeS) times.push_back(*r.metrics.settlingTimeS);
+      }
+      out << " " << times.size() << "/" << runs << ", "
+          << (times.empty() ? QStringLiteral("–") : seconds(quantile(times, 0.5))) << " |";
+    }
+    out << "\n";
   }
   return md;
 }
@@ -170,6 +208,8 @@ QString regenerateReproduction(const QDir& docs, int seeds) {
     const std::vector<SpreadCaseRuns> cases = runFigureSpread(f, rig, options);
     agreement.add(cases);
     out << tableFor(cases, f == PaperFigure::kFig10 || f == PaperFigure::kFig11) << "\n";
+    if (f == PaperFigure::kFig8)
+      out << "By the start's distance from the setpoint:\n\n" << settlingByStart(cases) << "\n";
     if (QString e = plotFigure(docs, f, rig, &md); !e.isEmpty()) return e;
     out << "\n";
     std::fprintf(stderr, "positioner-docs: %s done\n", paperFigureName(f).c_str());

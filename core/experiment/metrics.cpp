@@ -1,6 +1,7 @@
 #include "experiment/metrics.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ps {
 
@@ -22,7 +23,10 @@ void BandTracker::add(double tS, long errorCounts, bool judgeable) {
 }
 
 std::optional<double> BandTracker::settlingTimeS(double durationS) const {
-  const double settledFromS = m_lastOutsideS ? *m_lastOutsideS + kSampleTimeS : 0.0;
+  // Rounded to the nanosecond: 17.80 + 0.01 is 17.810000000000002 in doubles, and a log should
+  // read 17.81.
+  const double settledFromS =
+      m_lastOutsideS ? std::round((*m_lastOutsideS + kSampleTimeS) * 1e9) / 1e9 : 0.0;
   if (!m_inBandNow || durationS - settledFromS < kMinimumFinalStayS - 1e-9) return std::nullopt;
   return settledFromS;
 }
