@@ -4,7 +4,9 @@
 #include <QLocale>
 #include <QSaveFile>
 
-#include "friction_fields.h"
+#include <variant>
+
+#include "experiment/param_schema.h"
 
 namespace ps {
 
@@ -17,14 +19,19 @@ QString flag(bool b) { return b ? QStringLiteral("true") : QStringLiteral("false
 
 class HeaderBuilder {
  public:
-  void add(const char* key, const QString& value) { m_header.emplace_back(key, value); }
-  void add(const char* key, double value) { add(key, csvNumber(value)); }
-  void add(const char* key, int value) { add(key, QString::number(value)); }
-  void add(const char* key, bool value) { add(key, flag(value)); }
-  void addGains(const char* kp, const char* ki, const char* kd, const PidGains& g) {
-    add(kp, g.kp);
-    add(ki, g.ki);
-    add(kd, g.kd);
+  void add(const QString& key, const QString& value) { m_header.emplace_back(key, value); }
+  void add(const QString& key, double value) { add(key, csvNumber(value)); }
+  void add(const QString& key, int value) { add(key, QString::number(value)); }
+  void add(const QString& key, bool value) { add(key, flag(value)); }
+  // A parameter table's fields, keyed prefix + key.
+  template <class S, std::size_t N>
+  void add(const char* prefix, const S& s, const std::array<ParamField<S>, N>& fields) {
+    for (const ParamField<S>& f : fields)
+      std::visit([&](auto member) { add(QLatin1String(prefix) + QLatin1String(f.key), s.*member); },
+                 f.member);
+  }
+  void add(CsvHeader entries) {
+    for (auto& entry : entries) m_header.push_back(std::move(entry));
   }
   CsvHeader take() { return std::move(m_header); }
 
@@ -44,45 +51,22 @@ void addController(HeaderBuilder& h, const ControllerSpec& c) {
   h.add("tuning", tuning);
   if (c.kind == ControllerKind::kCascade) {
     // kp/ki/kd are the position loop's, the loop the CLI's --kp/--ki/--kd act on.
-    h.addGains("kp", "ki", "kd", c.cascade.position);
-    h.addGains("cascade_velocity_kp", "cascade_velocity_ki", "cascade_velocity_kd",
-               c.cascade.velocity);
+    h.add("", c.cascade.position, kGainFields);
+    h.add(kCascadeVelocityPrefix, c.cascade.velocity, kGainFields);
     h.add("cascade_velocity_command_limit_deg_s", c.cascade.velocityCommandLimitDegS);
   } else {
-    h.addGains("kp", "ki", "kd", c.gains);
+    h.add("", c.gains, kGainFields);
   }
-  if (reset) {
-    h.add("reset_static_friction_estimate_a", c.reset.staticFrictionEstimateA);
-    h.add("reset_dwell_time_s", c.reset.dwellTimeS);
-  }
-  if (c.kind == ControllerKind::kPid) {
-    h.add("pid_anti_windup", c.pidOptions.antiWindup);
-    h.add("pid_current_limit_a", c.pidOptions.currentLimitA);
-  }
+  if (reset) h.add(kResetPrefix, c.reset, kResetFields);
+  if (c.kind == ControllerKind::kPid) h.add(kPidOptionsPrefix, c.pidOptions, kPidOptionFields);
   h.add("current_limit_a", kCurrentLimitA);
 }
 
 void addPlant(HeaderBuilder& h, const Scenario& s) {
   const PlantParams& p = s.plant;
-  const FrictionParams& f = p.friction;
   h.add("plant_preset", text(s.plantPreset));
   h.add("payload_nm", s.payloadNm);
-  h.add("gravity_a", p.gravityA);
-  h.add("friction_scale", p.frictionScale);
-  h.add("inertia_a_per_deg_s2", p.inertiaAPerDegS2);
-  for (const FrictionField& field : kFrictionFields) h.add(field.csvKey, f.*field.member);
-  h.add("velocity_limit_deg_s", p.velocityLimitDegS);
-  h.add("vibration_enabled", p.vibration.enabled);
-  h.add("vibration_amplitude_a", p.vibration.amplitudeA);
-  h.add("vibration_wavelength_deg", p.vibration.wavelengthDeg);
-  h.add("friction_variation_enabled", p.frictionVariation.enabled);
-  h.add("friction_variation_relative_std", p.frictionVariation.relativeStd);
-  h.add("friction_variation_correlation_time_s", p.frictionVariation.correlationTimeS);
-  h.add("substeps_per_sample", p.substepsPerSample);
-  h.add("encoder_noise_enabled", s.encoder.noiseEnabled);
-  h.add("encoder_standstill_std_deg", s.encoder.standstillStdDeg);
-  h.add("encoder_offset_deg", s.encoder.offsetDeg);
-  h.add("encoder_flicker_hold_s", s.encoder.flickerHoldS);
+  h.add(plantCsvHeader(p, s.encoder));
   h.add("encoder_count_deg", kCountDeg);
 }
 
@@ -155,6 +139,17 @@ QString csvField(const QString& value) {
   QString quoted = value;
   quoted.replace(QLatin1Char('"'), QLatin1String("\"\""));
   return QLatin1Char('"') + quoted + QLatin1Char('"');
+}
+
+CsvHeader plantCsvHeader(const PlantParams& p, const EncoderParams& encoder) {
+  HeaderBuilder h;
+  h.add("", p, kPlantLoadFields);
+  h.add("", p, kPlantFields);
+  h.add(kFrictionPrefix, p.friction, kFrictionFields);
+  h.add(kVibrationPrefix, p.vibration, kVibrationFields);
+  h.add(kFrictionVariationPrefix, p.frictionVariation, kFrictionVariationFields);
+  h.add(kEncoderPrefix, encoder, kEncoderFields);
+  return h.take();
 }
 
 CsvHeader settingsCsvHeader(const Scenario& scenario, const CsvLogInfo& info) {

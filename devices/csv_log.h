@@ -47,6 +47,9 @@ using CsvHeader = std::vector<std::pair<QString, QString>>;
                                      const CsvLogInfo& info = {});
 
 // Every setting of the scenario without the metrics: the header of the streamed live log.
+// The plant's and the encoder's parameters (experiment/param_schema.h), as run logs and
+// identification exports carry them.
+[[nodiscard]] CsvHeader plantCsvHeader(const PlantParams& plant, const EncoderParams& encoder);
 [[nodiscard]] CsvHeader settingsCsvHeader(const Scenario& scenario, const CsvLogInfo& info = {});
 // Appends the `# key: value` lines, then the column row.
 void appendCsvHeader(QByteArray& out, const CsvHeader& header);

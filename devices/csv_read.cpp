@@ -7,7 +7,10 @@
 #include <cmath>
 #include <functional>
 
-#include "friction_fields.h"
+#include <string>
+#include <variant>
+
+#include "experiment/param_schema.h"
 
 namespace ps {
 
@@ -72,7 +75,7 @@ class HeaderApplier {
       : m_values(values), m_error(error) {}
   [[nodiscard]] const QString& failedKey() const { return m_failedKey; }
 
-  void number(const char* key, double* out) {
+  void value(const char* key, double* out) {
     const auto it = m_values.find(QLatin1String(key));
     if (it == m_values.end()) return;
     bool ok = false;
@@ -80,7 +83,7 @@ class HeaderApplier {
     if (!ok || !std::isfinite(v)) return fail(key, QStringLiteral("a finite number"), *it);
     *out = v;
   }
-  void integer(const char* key, int* out) {
+  void value(const char* key, int* out) {
     const auto it = m_values.find(QLatin1String(key));
     if (it == m_values.end()) return;
     bool ok = false;
@@ -88,7 +91,7 @@ class HeaderApplier {
     if (!ok) return fail(key, QStringLiteral("an integer"), *it);
     *out = v;
   }
-  void boolean(const char* key, bool* out) {
+  void value(const char* key, bool* out) {
     const auto it = m_values.find(QLatin1String(key));
     if (it == m_values.end()) return;
     if (*it == QLatin1String("true"))
@@ -97,6 +100,14 @@ class HeaderApplier {
       *out = false;
     else
       fail(key, QStringLiteral("true or false"), *it);
+  }
+  // A parameter table's fields, keyed prefix + key.
+  template <class S, std::size_t N>
+  void values(const char* prefix, const std::array<ParamField<S>, N>& fields, S* out) {
+    for (const ParamField<S>& f : fields) {
+      const std::string key = std::string(prefix) + f.key;
+      std::visit([&](auto member) { value(key.c_str(), &(out->*member)); }, f.member);
+    }
   }
   void custom(const char* key, const QString& expected,
               const std::function<bool(const QString&)>& apply) {
@@ -141,50 +152,32 @@ void applyController(HeaderApplier& h, const QHash<QString, QString>& values, Sc
   });
   if (!values.contains(QStringLiteral("tuning")) && c.kind != ControllerKind::kReset)
     c.resetTuning = 0;
-  PidGains& main = c.kind == ControllerKind::kCascade ? c.cascade.position : c.gains;
-  h.number("kp", &main.kp);
-  h.number("ki", &main.ki);
-  h.number("kd", &main.kd);
-  h.number("cascade_velocity_kp", &c.cascade.velocity.kp);
-  h.number("cascade_velocity_ki", &c.cascade.velocity.ki);
-  h.number("cascade_velocity_kd", &c.cascade.velocity.kd);
-  h.number("cascade_velocity_command_limit_deg_s", &c.cascade.velocityCommandLimitDegS);
-  h.number("reset_static_friction_estimate_a", &c.reset.staticFrictionEstimateA);
-  h.number("reset_dwell_time_s", &c.reset.dwellTimeS);
-  h.boolean("pid_anti_windup", &c.pidOptions.antiWindup);
-  h.number("pid_current_limit_a", &c.pidOptions.currentLimitA);
+  h.values("", kGainFields, c.kind == ControllerKind::kCascade ? &c.cascade.position : &c.gains);
+  h.values(kCascadeVelocityPrefix, kGainFields, &c.cascade.velocity);
+  h.value("cascade_velocity_command_limit_deg_s", &c.cascade.velocityCommandLimitDegS);
+  h.values(kResetPrefix, kResetFields, &c.reset);
+  h.values(kPidOptionsPrefix, kPidOptionFields, &c.pidOptions);
 }
 
 void applyPlant(HeaderApplier& h, Scenario* s) {
   PlantParams& p = s->plant;
-  FrictionParams& f = p.friction;
   h.custom("plant_preset", QStringLiteral("a preset name"), [&](const QString& v) {
     s->plantPreset = v.toStdString();
     return !v.isEmpty();
   });
-  h.number("payload_nm", &s->payloadNm);
-  h.number("gravity_a", &p.gravityA);
-  h.number("friction_scale", &p.frictionScale);
-  h.number("inertia_a_per_deg_s2", &p.inertiaAPerDegS2);
-  for (const FrictionField& field : kFrictionFields) h.number(field.csvKey, &(f.*field.member));
-  h.number("velocity_limit_deg_s", &p.velocityLimitDegS);
-  h.boolean("vibration_enabled", &p.vibration.enabled);
-  h.number("vibration_amplitude_a", &p.vibration.amplitudeA);
-  h.number("vibration_wavelength_deg", &p.vibration.wavelengthDeg);
-  h.boolean("friction_variation_enabled", &p.frictionVariation.enabled);
-  h.number("friction_variation_relative_std", &p.frictionVariation.relativeStd);
-  h.number("friction_variation_correlation_time_s", &p.frictionVariation.correlationTimeS);
-  h.integer("substeps_per_sample", &p.substepsPerSample);
-  h.boolean("encoder_noise_enabled", &s->encoder.noiseEnabled);
-  h.number("encoder_standstill_std_deg", &s->encoder.standstillStdDeg);
-  h.number("encoder_offset_deg", &s->encoder.offsetDeg);
-  h.number("encoder_flicker_hold_s", &s->encoder.flickerHoldS);
+  h.value("payload_nm", &s->payloadNm);
+  h.values("", kPlantLoadFields, &p);
+  h.values("", kPlantFields, &p);
+  h.values(kFrictionPrefix, kFrictionFields, &p.friction);
+  h.values(kVibrationPrefix, kVibrationFields, &p.vibration);
+  h.values(kFrictionVariationPrefix, kFrictionVariationFields, &p.frictionVariation);
+  h.values(kEncoderPrefix, kEncoderFields, &s->encoder);
 }
 
 void applyRun(HeaderApplier& h, Scenario* s) {
-  h.number("compensation_a", &s->compensationA);
-  h.number("theta0_deg", &s->theta0Deg);
-  h.number("omega0_deg_s", &s->omega0DegS);
+  h.value("compensation_a", &s->compensationA);
+  h.value("theta0_deg", &s->theta0Deg);
+  h.value("omega0_deg_s", &s->omega0DegS);
   h.custom("phi0_a", QStringLiteral("default or a finite number"), [&](const QString& v) {
     if (v == QLatin1String("default")) {
       s->phi0A.reset();
@@ -195,8 +188,8 @@ void applyRun(HeaderApplier& h, Scenario* s) {
     if (ok && std::isfinite(phi)) s->phi0A = phi;
     return ok && std::isfinite(phi);
   });
-  h.number("setpoint_deg", &s->setpointDeg);
-  h.number("duration_s", &s->durationS);
+  h.value("setpoint_deg", &s->setpointDeg);
+  h.value("duration_s", &s->durationS);
   h.custom("seed", QStringLiteral("a non-negative integer"), [&](const QString& v) {
     bool ok = false;
     s->seed = v.toULongLong(&ok);

@@ -25,36 +25,11 @@ QString flag(bool b) { return b ? QStringLiteral("true") : QStringLiteral("false
 
 // The simulated rig: the plant and encoder models, every parameter.
 Header simulatedRigHeader(const IdentificationSetup& q) {
-  const PlantParams& p = q.plant;
-  const FrictionParams& f = p.friction;
-  return {
-      {"plant_preset", QString::fromStdString(q.plantPreset)},
-      {"payload_nm", num(q.payloadNm)},
-      {"seed", QString::number(q.seed)},
-      {"gravity_a", num(p.gravityA)},
-      {"friction_scale", num(p.frictionScale)},
-      {"inertia_a_per_deg_s2", num(p.inertiaAPerDegS2)},
-      {"friction_coulomb_a", num(f.coulombA)},
-      {"friction_static_a", num(f.staticA)},
-      {"friction_viscous_a_per_deg_s", num(f.viscousAPerDegS)},
-      {"friction_stribeck_velocity_deg_s", num(f.stribeckVelocityDegS)},
-      {"friction_stribeck_exponent", num(f.stribeckExponent)},
-      {"friction_dwell_static_forward_a", num(f.dwellStaticForwardA)},
-      {"friction_dwell_static_backward_a", num(f.dwellStaticBackwardA)},
-      {"friction_dwell_time_constant_s", num(f.dwellTimeConstantS)},
-      {"velocity_limit_deg_s", num(p.velocityLimitDegS)},
-      {"vibration_enabled", flag(p.vibration.enabled)},
-      {"vibration_amplitude_a", num(p.vibration.amplitudeA)},
-      {"vibration_wavelength_deg", num(p.vibration.wavelengthDeg)},
-      {"friction_variation_enabled", flag(p.frictionVariation.enabled)},
-      {"friction_variation_relative_std", num(p.frictionVariation.relativeStd)},
-      {"friction_variation_correlation_time_s", num(p.frictionVariation.correlationTimeS)},
-      {"substeps_per_sample", QString::number(p.substepsPerSample)},
-      {"encoder_noise_enabled", flag(q.encoder.noiseEnabled)},
-      {"encoder_standstill_std_deg", num(q.encoder.standstillStdDeg)},
-      {"encoder_offset_deg", num(q.encoder.offsetDeg)},
-      {"encoder_flicker_hold_s", num(q.encoder.flickerHoldS)},
-  };
+  Header h{{"plant_preset", QString::fromStdString(q.plantPreset)},
+           {"payload_nm", num(q.payloadNm)},
+           {"seed", QString::number(q.seed)}};
+  for (auto& entry : plantCsvHeader(q.plant, q.encoder)) h.push_back(std::move(entry));
+  return h;
 }
 
 // The serial rig: its ports and fault bounds. The plant is what was measured, not a setting.

@@ -8,7 +8,7 @@
 #include <initializer_list>
 #include <vector>
 
-#include "friction_fields.h"
+#include "json_reader.h"
 #include "presets.h"
 
 namespace ps {
@@ -17,91 +17,9 @@ namespace {
 
 constexpr double kMaxExactInteger = 9007199254740991.0;  // 2^53 − 1
 
-QJsonObject gainsJson(const PidGains& g) { return {{"kp", g.kp}, {"ki", g.ki}, {"kd", g.kd}}; }
+QJsonObject gainsJson(const PidGains& g) { return fieldsJson(g, kGainFields); }
 
-QJsonObject frictionJson(const FrictionParams& f) {
-  QJsonObject o;
-  for (const FrictionField& field : kFrictionFields) o[QLatin1String(field.key)] = f.*field.member;
-  return o;
-}
-
-// Strict typed access to a JSON tree; the first problem wins and names its key path.
-class Reader {
- public:
-  explicit Reader(QString* error) : m_error(error) {}
-  [[nodiscard]] bool ok() const { return m_error->isEmpty(); }
-  void fail(const QString& where, const QString& why) {
-    if (ok()) *m_error = where + QStringLiteral(": ") + why;
-  }
-
-  // The object at o[key]: every key in `keys` must be there, those in `optional` may be, no
-  // other key may be.
-  QJsonObject object(const QJsonObject& o, const QString& where,
-                     const std::vector<const char*>& keys,
-                     const std::vector<const char*>& optional = {}) {
-    for (auto it = o.begin(); it != o.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == QLatin1String(k);
-      for (const char* k : optional) known = known || it.key() == QLatin1String(k);
-      if (!known) fail(join(where, it.key()), QStringLiteral("unknown key"));
-    }
-    for (const char* k : keys)
-      if (!o.contains(QLatin1String(k)))
-        fail(join(where, QLatin1String(k)), QStringLiteral("missing"));
-    return o;
-  }
-  QJsonObject child(const QJsonObject& o, const char* key, const QString& where,
-                    const std::vector<const char*>& keys) {
-    const QJsonValue v = o.value(QLatin1String(key));
-    const QString path = join(where, QLatin1String(key));
-    if (!v.isObject()) {
-      if (o.contains(QLatin1String(key))) fail(path, QStringLiteral("must be an object"));
-      return {};
-    }
-    return object(v.toObject(), path, keys);
-  }
-  double number(const QJsonObject& o, const char* key, const QString& where) {
-    const QJsonValue v = o.value(QLatin1String(key));
-    if (!o.contains(QLatin1String(key))) return 0.0;  // reported by object()
-    if (!v.isDouble() || !std::isfinite(v.toDouble())) {
-      fail(join(where, QLatin1String(key)), QStringLiteral("must be a finite number"));
-      return 0.0;
-    }
-    return v.toDouble();
-  }
-  int integer(const QJsonObject& o, const char* key, const QString& where, int lo, int hi) {
-    const double v = number(o, key, where);
-    if (ok() && (v != std::floor(v) || v < lo || v > hi))
-      fail(join(where, QLatin1String(key)),
-           QStringLiteral("must be an integer %1..%2").arg(lo).arg(hi));
-    return ok() ? static_cast<int>(v) : 0;
-  }
-  bool boolean(const QJsonObject& o, const char* key, const QString& where) {
-    const QJsonValue v = o.value(QLatin1String(key));
-    if (o.contains(QLatin1String(key)) && !v.isBool())
-      fail(join(where, QLatin1String(key)), QStringLiteral("must be true or false"));
-    return v.toBool();
-  }
-  QString text(const QJsonObject& o, const char* key, const QString& where) {
-    const QJsonValue v = o.value(QLatin1String(key));
-    if (o.contains(QLatin1String(key)) && !v.isString())
-      fail(join(where, QLatin1String(key)), QStringLiteral("must be a string"));
-    return v.toString();
-  }
-  PidGains gains(const QJsonObject& o, const char* key, const QString& where) {
-    const QString path = join(where, QLatin1String(key));
-    const QJsonObject g = child(o, key, where, {"kp", "ki", "kd"});
-    return {number(g, "kp", path), number(g, "ki", path), number(g, "kd", path)};
-  }
-  static QString join(const QString& where, const QString& key) {
-    return where.isEmpty() ? key : where + QLatin1Char('.') + key;
-  }
-
- private:
-  QString* m_error;
-};
-
-ControllerSpec readController(Reader& r, const QJsonObject& root) {
+ControllerSpec readController(JsonReader& r, const QJsonObject& root) {
   const QString w = QStringLiteral("controller");
   const QJsonObject o =
       r.child(root, "controller", {}, {"kind", "gains", "cascade", "reset", "reset_tuning", "pid"});
@@ -116,21 +34,16 @@ ControllerSpec readController(Reader& r, const QJsonObject& root) {
                             "switching-exact or switching-plus)")
                  .arg(kind));
   }
-  c.gains = r.gains(o, "gains", w);
+  c.gains = readFieldObject(r, o, "gains", w, kGainFields);
   const QString cw = w + QStringLiteral(".cascade");
   const QJsonObject cascade =
       r.child(o, "cascade", w, {"position", "velocity", "velocity_command_limit_deg_s"});
-  c.cascade.position = r.gains(cascade, "position", cw);
-  c.cascade.velocity = r.gains(cascade, "velocity", cw);
+  c.cascade.position = readFieldObject(r, cascade, "position", cw, kGainFields);
+  c.cascade.velocity = readFieldObject(r, cascade, "velocity", cw, kGainFields);
   c.cascade.velocityCommandLimitDegS = r.number(cascade, "velocity_command_limit_deg_s", cw);
-  const QJsonObject reset = r.child(o, "reset", w, {"static_friction_estimate_a", "dwell_time_s"});
-  c.reset.staticFrictionEstimateA =
-      r.number(reset, "static_friction_estimate_a", w + QStringLiteral(".reset"));
-  c.reset.dwellTimeS = r.number(reset, "dwell_time_s", w + QStringLiteral(".reset"));
+  c.reset = readFieldObject(r, o, "reset", w, kResetFields);
   c.resetTuning = r.integer(o, "reset_tuning", w, 0, 4);
-  const QJsonObject pid = r.child(o, "pid", w, {"anti_windup", "current_limit_a"});
-  c.pidOptions.antiWindup = r.boolean(pid, "anti_windup", w + QStringLiteral(".pid"));
-  c.pidOptions.currentLimitA = r.number(pid, "current_limit_a", w + QStringLiteral(".pid"));
+  c.pidOptions = readFieldObject(r, o, "pid", w, kPidOptionFields);
   if (!r.ok()) return c;
   // Every gain set must be usable, not only the selected controller's: the panels show them all.
   if (std::string why = c.gains.validateAssumption1(); !why.empty())
@@ -142,49 +55,30 @@ ControllerSpec readController(Reader& r, const QJsonObject& root) {
   return c;
 }
 
-void readPlant(Reader& r, const QJsonObject& root, Scenario* s) {
+std::vector<const char*> plantKeys() {
+  std::vector<const char*> keys = fieldKeys(kPlantFields);
+  for (const char* k : fieldKeys(kPlantLoadFields)) keys.push_back(k);
+  keys.insert(keys.end(), {"preset", "friction", "vibration", "friction_variation"});
+  return keys;
+}
+
+void readPlant(JsonReader& r, const QJsonObject& root, Scenario* s) {
   const QString w = QStringLiteral("plant");
-  const QJsonObject o =
-      r.child(root, "plant", {},
-              {"preset", "inertia_a_per_deg_s2", "gravity_a", "friction_scale", "friction",
-               "velocity_limit_deg_s", "vibration", "friction_variation", "substeps_per_sample"});
+  const QJsonObject o = r.child(root, "plant", {}, plantKeys());
   s->plantPreset = r.text(o, "preset", w).toStdString();
   PlantParams& p = s->plant;
-  p.inertiaAPerDegS2 = r.number(o, "inertia_a_per_deg_s2", w);
-  p.gravityA = r.number(o, "gravity_a", w);
-  p.frictionScale = r.number(o, "friction_scale", w);
-  const QString fw = w + QStringLiteral(".friction");
-  std::vector<const char*> frictionKeys;
-  for (const FrictionField& field : kFrictionFields) frictionKeys.push_back(field.key);
-  const QJsonObject f = r.child(o, "friction", w, frictionKeys);
-  for (const FrictionField& field : kFrictionFields)
-    p.friction.*field.member = r.number(f, field.key, fw);
-  p.velocityLimitDegS = r.number(o, "velocity_limit_deg_s", w);
-  const QString vw = w + QStringLiteral(".vibration");
-  const QJsonObject v = r.child(o, "vibration", w, {"enabled", "amplitude_a", "wavelength_deg"});
-  p.vibration.enabled = r.boolean(v, "enabled", vw);
-  p.vibration.amplitudeA = r.number(v, "amplitude_a", vw);
-  p.vibration.wavelengthDeg = r.number(v, "wavelength_deg", vw);
-  const QString dw = w + QStringLiteral(".friction_variation");
-  const QJsonObject d =
-      r.child(o, "friction_variation", w, {"enabled", "relative_std", "correlation_time_s"});
-  p.frictionVariation.enabled = r.boolean(d, "enabled", dw);
-  p.frictionVariation.relativeStd = r.number(d, "relative_std", dw);
-  p.frictionVariation.correlationTimeS = r.number(d, "correlation_time_s", dw);
-  p.substepsPerSample = r.integer(o, "substeps_per_sample", w, 1, 100000);
+  readFields(r, o, w, kPlantFields, &p);
+  readFields(r, o, w, kPlantLoadFields, &p);
+  p.friction = readFieldObject(r, o, "friction", w, kFrictionFields);
+  p.vibration = readFieldObject(r, o, "vibration", w, kVibrationFields);
+  p.frictionVariation = readFieldObject(r, o, "friction_variation", w, kFrictionVariationFields);
 }
 
-void readEncoder(Reader& r, const QJsonObject& root, EncoderParams* e) {
-  const QString w = QStringLiteral("encoder");
-  const QJsonObject o = r.child(
-      root, "encoder", {}, {"noise_enabled", "standstill_std_deg", "offset_deg", "flicker_hold_s"});
-  e->noiseEnabled = r.boolean(o, "noise_enabled", w);
-  e->standstillStdDeg = r.number(o, "standstill_std_deg", w);
-  e->offsetDeg = r.number(o, "offset_deg", w);
-  e->flickerHoldS = r.number(o, "flicker_hold_s", w);
+void readEncoder(JsonReader& r, const QJsonObject& root, EncoderParams* e) {
+  *e = readFieldObject(r, root, "encoder", {}, kEncoderFields);
 }
 
-std::uint64_t readSeed(Reader& r, const QJsonObject& root) {
+std::uint64_t readSeed(JsonReader& r, const QJsonObject& root) {
   const QJsonValue v = root.value(QStringLiteral("seed"));
   if (v.isString()) {  // seeds beyond 2^53 − 1 are written as decimal text
     bool ok = false;
@@ -201,7 +95,7 @@ std::uint64_t readSeed(Reader& r, const QJsonObject& root) {
   return r.ok() ? static_cast<std::uint64_t>(d) : 0;
 }
 
-void validate(Reader& r, const SessionSettings& s) {
+void validate(JsonReader& r, const SessionSettings& s) {
   if (!r.ok()) return;
   const PresetLoadResult presets = loadBuiltinPresets();
   if (presets.error.isEmpty() && !presets.catalog.plants.contains(s.scenario.plantPreset))
@@ -251,37 +145,21 @@ QByteArray experimentConfigToJson(const SessionSettings& settings) {
   const Scenario& s = settings.scenario;
   const ControllerSpec& c = s.controller;
   const PlantParams& p = s.plant;
-  const FrictionParams& f = p.friction;
-  QJsonObject controller{
-      {"kind", QString::fromStdString(controllerName(c.kind))},
-      {"gains", gainsJson(c.gains)},
-      {"cascade",
-       QJsonObject{{"position", gainsJson(c.cascade.position)},
-                   {"velocity", gainsJson(c.cascade.velocity)},
-                   {"velocity_command_limit_deg_s", c.cascade.velocityCommandLimitDegS}}},
-      {"reset", QJsonObject{{"static_friction_estimate_a", c.reset.staticFrictionEstimateA},
-                            {"dwell_time_s", c.reset.dwellTimeS}}},
-      {"reset_tuning", c.resetTuning},
-      {"pid", QJsonObject{{"anti_windup", c.pidOptions.antiWindup},
-                          {"current_limit_a", c.pidOptions.currentLimitA}}}};
-  QJsonObject plant{{"preset", QString::fromStdString(s.plantPreset)},
-                    {"inertia_a_per_deg_s2", p.inertiaAPerDegS2},
-                    {"gravity_a", p.gravityA},
-                    {"friction_scale", p.frictionScale},
-                    {"friction", frictionJson(f)},
-                    {"velocity_limit_deg_s", p.velocityLimitDegS},
-                    {"vibration", QJsonObject{{"enabled", p.vibration.enabled},
-                                              {"amplitude_a", p.vibration.amplitudeA},
-                                              {"wavelength_deg", p.vibration.wavelengthDeg}}},
-                    {"friction_variation",
-                     QJsonObject{{"enabled", p.frictionVariation.enabled},
-                                 {"relative_std", p.frictionVariation.relativeStd},
-                                 {"correlation_time_s", p.frictionVariation.correlationTimeS}}},
-                    {"substeps_per_sample", p.substepsPerSample}};
-  QJsonObject encoder{{"noise_enabled", s.encoder.noiseEnabled},
-                      {"standstill_std_deg", s.encoder.standstillStdDeg},
-                      {"offset_deg", s.encoder.offsetDeg},
-                      {"flicker_hold_s", s.encoder.flickerHoldS}};
+  QJsonObject controller{{"kind", QString::fromStdString(controllerName(c.kind))},
+                         {"gains", gainsJson(c.gains)},
+                         {"cascade", QJsonObject{{"position", gainsJson(c.cascade.position)},
+                                                 {"velocity", gainsJson(c.cascade.velocity)},
+                                                 {"velocity_command_limit_deg_s",
+                                                  c.cascade.velocityCommandLimitDegS}}},
+                         {"reset", fieldsJson(c.reset, kResetFields)},
+                         {"reset_tuning", c.resetTuning},
+                         {"pid", fieldsJson(c.pidOptions, kPidOptionFields)}};
+  QJsonObject plant = fieldsJson(p, kPlantLoadFields, fieldsJson(p, kPlantFields));
+  plant["preset"] = QString::fromStdString(s.plantPreset);
+  plant["friction"] = fieldsJson(p.friction, kFrictionFields);
+  plant["vibration"] = fieldsJson(p.vibration, kVibrationFields);
+  plant["friction_variation"] = fieldsJson(p.frictionVariation, kFrictionVariationFields);
+  const QJsonObject encoder = fieldsJson(s.encoder, kEncoderFields);
   const QJsonValue seed = static_cast<double>(s.seed) <= kMaxExactInteger
                               ? QJsonValue(static_cast<qint64>(s.seed))
                               : QJsonValue(QString::number(s.seed));
@@ -322,7 +200,7 @@ ExperimentConfigResult experimentConfigFromJson(const QByteArray& json) {
     return result;
   }
   QString error;
-  Reader r(&error);
+  JsonReader r(&error);
   const QJsonObject root = doc.object();
   if (root.value(QStringLiteral("format")).toString() != QLatin1String(kExperimentConfigFormat)) {
     result.error = QStringLiteral("format: not a Positioner Studio experiment (expected \"%1\")")

@@ -19,6 +19,18 @@ constexpr double kCustomPayload = -1.0;  // the payload combo's data for "custom
 QString labelOf(const NumberField* f) {
   return f->unit().isEmpty() ? f->name() : f->name() + QStringLiteral(" [") + f->unit() + ']';
 }
+
+// An entry for a parameter of experiment/param_schema.h: its label, unit and range.
+template <class S>
+NumberField* fieldFor(const ParamField<S>& p) {
+  auto* f = new NumberField(QString::fromUtf8(p.label), QString::fromUtf8(p.unit));
+  f->setRange(p.range.min, p.range.max, p.range.minExclusive);
+  return f;
+}
+
+double FrictionParams::*frictionMember(std::size_t i) {
+  return std::get<double FrictionParams::*>(kFrictionFields[i].member);
+}
 }  // namespace
 
 PlantPanel::PlantPanel(const PresetCatalog& catalog, QWidget* parent)
@@ -76,32 +88,18 @@ QWidget* PlantPanel::buildPlantGroup() {
   m_presetText->setStyleSheet(QStringLiteral("color: palette(mid);"));
   form->addRow(tr("Preset"), m_preset);
   form->addRow(m_presetText);
-  m_inertia = new NumberField(QStringLiteral("inertia m"), QStringLiteral("A/(deg/s²)"));
-  m_coulomb = new NumberField(QStringLiteral("F_c Coulomb"), QStringLiteral("A"));
-  m_static = new NumberField(QStringLiteral("F_s static"), QStringLiteral("A"));
-  m_viscous = new NumberField(QStringLiteral("F_v viscous"), QStringLiteral("A/(deg/s)"));
-  m_stribeckVelocity = new NumberField(QStringLiteral("v_s Stribeck"), QStringLiteral("deg/s"));
-  m_stribeckExponent = new NumberField(QStringLiteral("δ_σ exponent"), QString());
-  m_inertia->setRange(0.0, 1e6, true);
-  for (NumberField* f : {m_coulomb, m_static, m_viscous}) f->setRange(0.0, 100.0);
-  m_stribeckVelocity->setRange(0.0, 1e3, true);
-  m_stribeckExponent->setRange(0.0, 100.0, true);
-  // Static friction rising with the time spent stuck (docs/plant-model.md): F_∞ = F_s turns
-  // the effect off in that direction.
-  m_dwellForward = new NumberField(QStringLiteral("F_∞ forward (long dwell)"), QStringLiteral("A"));
-  m_dwellBackward =
-      new NumberField(QStringLiteral("F_∞ backward (long dwell)"), QStringLiteral("A"));
-  m_dwellTime = new NumberField(QStringLiteral("γ dwell time constant"), QStringLiteral("s"));
-  for (NumberField* f : {m_dwellForward, m_dwellBackward}) {
-    f->setRange(0.0, 100.0);
-    f->setToolTip(
-        tr("Breakaway after a long stick: F(t) = F_s + (F_∞ − F_s)·t/(t + γ). "
-           "Equal to F_s: no dwell effect."));
+  m_inertia = fieldFor(kPlantFields[0]);
+  form->addRow(labelOf(m_inertia), m_inertia);
+  for (std::size_t i = 0; i < kFrictionFields.size(); ++i) {
+    m_friction[i] = fieldFor(kFrictionFields[i]);
+    // Static friction rising with the time spent stuck (docs/plant-model.md): F_∞ = F_s turns
+    // the effect off in that direction.
+    if (QString::fromLatin1(kFrictionFields[i].key).startsWith(QLatin1String("dwell_static")))
+      m_friction[i]->setToolTip(
+          tr("Breakaway after a long stick: F(t) = F_s + (F_∞ − F_s)·t/(t + γ). "
+             "Equal to F_s: no dwell effect."));
+    form->addRow(labelOf(m_friction[i]), m_friction[i]);
   }
-  m_dwellTime->setRange(0.0, 1e4, true);
-  for (NumberField* f : {m_inertia, m_coulomb, m_static, m_viscous, m_stribeckVelocity,
-                         m_stribeckExponent, m_dwellForward, m_dwellBackward, m_dwellTime})
-    form->addRow(labelOf(f), f);
   m_vibration = new QCheckBox(tr("gearbox ripple (Fig. 5)"));
   m_drift = new QCheckBox(tr("friction drift (Section V)"));
   m_drift->setObjectName(QStringLiteral("frictionDrift"));
@@ -148,21 +146,18 @@ QWidget* PlantPanel::buildLoadGroup() {
 void PlantPanel::showPreset(const QString& name) {
   const auto it = m_catalog.plants.find(name.toStdString());
   if (it == m_catalog.plants.end()) return;
-  const PlantParams& p = it->second.plant;
   m_presetText->setText(QString::fromStdString(it->second.description));
-  m_inertia->setValue(p.inertiaAPerDegS2);
-  m_coulomb->setValue(p.friction.coulombA);
-  m_static->setValue(p.friction.staticA);
-  m_viscous->setValue(p.friction.viscousAPerDegS);
-  m_stribeckVelocity->setValue(p.friction.stribeckVelocityDegS);
-  m_stribeckExponent->setValue(p.friction.stribeckExponent);
-  m_dwellForward->setValue(p.friction.dwellStaticForwardA);
-  m_dwellBackward->setValue(p.friction.dwellStaticBackwardA);
-  m_dwellTime->setValue(p.friction.dwellTimeConstantS);
-  m_vibration->setChecked(p.vibration.enabled);
-  m_drift->setChecked(p.frictionVariation.enabled);
+  showPlant(it->second.plant);
   m_noise->setChecked(it->second.encoder.noiseEnabled);
   revalidate();
+}
+
+void PlantPanel::showPlant(const PlantParams& p) {
+  m_inertia->setValue(p.inertiaAPerDegS2);
+  for (std::size_t i = 0; i < m_friction.size(); ++i)
+    m_friction[i]->setValue(p.friction.*frictionMember(i));
+  m_vibration->setChecked(p.vibration.enabled);
+  m_drift->setChecked(p.frictionVariation.enabled);
 }
 
 std::optional<double> PlantPanel::payloadNm() const {
@@ -172,10 +167,9 @@ std::optional<double> PlantPanel::payloadNm() const {
 }
 
 QString PlantPanel::fieldProblem() const {
-  QList<const NumberField*> fields = {
-      m_inertia,          m_coulomb,          m_static,       m_viscous,
-      m_stribeckVelocity, m_stribeckExponent, m_dwellForward, m_dwellBackward,
-      m_dwellTime,        m_compensation,     m_theta0};
+  QList<const NumberField*> fields = {m_inertia};
+  for (const NumberField* f : m_friction) fields << f;
+  fields << m_compensation << m_theta0;
   if (m_payload->currentData().toDouble() == kCustomPayload) fields << m_customPayload;
   for (const NumberField* f : fields)
     if (const QString why = f->problem(); !why.isEmpty()) return why;
@@ -196,16 +190,9 @@ Scenario PlantPanel::build(const ControllerSpec& controller) const {
   Scenario s = makeScenario(m_catalog.paperSetup(preset), controller.kind, controller.resetTuning,
                             *payloadNm(), *m_theta0->value());
   s.controller = controller;
-  FrictionParams& f = s.plant.friction;
   s.plant.inertiaAPerDegS2 = *m_inertia->value();
-  f.dwellStaticForwardA = *m_dwellForward->value();
-  f.dwellStaticBackwardA = *m_dwellBackward->value();
-  f.dwellTimeConstantS = *m_dwellTime->value();
-  f.coulombA = *m_coulomb->value();
-  f.staticA = *m_static->value();
-  f.viscousAPerDegS = *m_viscous->value();
-  f.stribeckVelocityDegS = *m_stribeckVelocity->value();
-  f.stribeckExponent = *m_stribeckExponent->value();
+  for (std::size_t i = 0; i < m_friction.size(); ++i)
+    s.plant.friction.*frictionMember(i) = *m_friction[i]->value();
   s.plant.vibration.enabled = m_vibration->isChecked();
   s.plant.frictionVariation.enabled = m_drift->isChecked();
   s.encoder.noiseEnabled = m_noise->isChecked();
@@ -228,17 +215,7 @@ void PlantPanel::setScenario(const Scenario& s) {
   const int preset = m_preset->findText(QString::fromStdString(s.plantPreset));
   if (preset >= 0) m_preset->setCurrentIndex(preset);
   showPreset(m_preset->currentText());
-  m_inertia->setValue(s.plant.inertiaAPerDegS2);
-  m_coulomb->setValue(s.plant.friction.coulombA);
-  m_static->setValue(s.plant.friction.staticA);
-  m_viscous->setValue(s.plant.friction.viscousAPerDegS);
-  m_stribeckVelocity->setValue(s.plant.friction.stribeckVelocityDegS);
-  m_stribeckExponent->setValue(s.plant.friction.stribeckExponent);
-  m_dwellForward->setValue(s.plant.friction.dwellStaticForwardA);
-  m_dwellBackward->setValue(s.plant.friction.dwellStaticBackwardA);
-  m_dwellTime->setValue(s.plant.friction.dwellTimeConstantS);
-  m_vibration->setChecked(s.plant.vibration.enabled);
-  m_drift->setChecked(s.plant.frictionVariation.enabled);
+  showPlant(s.plant);
   const int payload = m_payload->findData(s.payloadNm);
   m_payload->setCurrentIndex(payload >= 0 ? payload : m_payload->findData(kCustomPayload));
   m_customPayload->setValue(s.payloadNm);

@@ -5,8 +5,10 @@
 // (ps::makeScenario on the catalog's paper setup, the payload mapped by the catalog's
 // calibration), so the GUI and the CLI run the same plant for the same choices.
 #include <QWidget>
+#include <array>
 #include <optional>
 
+#include "experiment/param_schema.h"
 #include "presets.h"
 
 class QCheckBox;
@@ -40,6 +42,7 @@ class PlantPanel : public QWidget {
   [[nodiscard]] QWidget* buildPlantGroup();
   [[nodiscard]] QWidget* buildLoadGroup();
   void showPreset(const QString& name);
+  void showPlant(const PlantParams& plant);
   [[nodiscard]] std::optional<double> payloadNm() const;
   [[nodiscard]] QString fieldProblem() const;
   [[nodiscard]] Scenario build(const ControllerSpec& controller) const;  // fields must be valid
@@ -49,14 +52,7 @@ class PlantPanel : public QWidget {
   QComboBox* m_preset = nullptr;
   QLabel* m_presetText = nullptr;
   NumberField* m_inertia = nullptr;
-  NumberField* m_coulomb = nullptr;
-  NumberField* m_static = nullptr;
-  NumberField* m_viscous = nullptr;
-  NumberField* m_stribeckVelocity = nullptr;
-  NumberField* m_stribeckExponent = nullptr;
-  NumberField* m_dwellForward = nullptr;
-  NumberField* m_dwellBackward = nullptr;
-  NumberField* m_dwellTime = nullptr;
+  std::array<NumberField*, kFrictionFields.size()> m_friction{};  // in kFrictionFields' order
   QCheckBox* m_vibration = nullptr;
   QCheckBox* m_drift = nullptr;
   QComboBox* m_payload = nullptr;
