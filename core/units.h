@@ -1,5 +1,6 @@
 #pragma once
-// Units and constants of design.md §1. Angles in deg, velocities in deg/s, currents in A.
+// Units and constants (docs/architecture.md, "Units"). Angles in deg, velocities in deg/s, currents
+// in A.
 
 namespace ps {
 

@@ -1,6 +1,7 @@
 #pragma once
-// Run logs as CSV (design.md §7): RFC 4180 (CRLF line breaks, fields with a comma, quote or line
-// break quoted, quotes doubled), '.' as the decimal point whatever the locale, a header of
+// Run logs as CSV (docs/architecture.md, "Logs"): RFC 4180 (CRLF line breaks, fields with a comma,
+// quote or line break quoted, quotes doubled), '.' as the decimal point whatever the locale, a
+// header of
 // `# key: value` lines holding every setting of the run and, last, its metrics, then one column
 // row with units and one row per sampling period.
 //
@@ -20,7 +21,8 @@ namespace ps {
 inline constexpr char kAppName[] = "Positioner Studio";
 inline constexpr char kAppVersion[] = "0.1.0";  // PROJECT_VERSION in the top CMakeLists.txt
 
-// The column row, exactly (design.md §5: t, θ_true, θ_meas, ω_meas, θ_d, φ, σ, u, s).
+// The column row, exactly (docs/architecture.md, "Logs": t, θ_true, θ_meas, ω_meas, θ_d, φ, σ, u,
+// s).
 inline constexpr char kCsvColumns[] =
     "t_s,theta_true_deg,theta_meas_deg,omega_meas_deg_s,theta_d_deg,phi_a,sigma_a_per_s,u_a,s";
 

@@ -1,7 +1,7 @@
 #pragma once
-// Reads back the run CSV that csv_log.h writes (design.md §7): `# key: value` header lines, the
-// column row kCsvColumns, then one row per sampling period. RFC 4180: CRLF or LF line ends,
-// quoted fields (quotes doubled) allowed in the header values and the rows.
+// Reads back the run CSV that csv_log.h writes (docs/architecture.md, "Logs"): `# key: value`
+// header lines, the column row kCsvColumns, then one row per sampling period. RFC 4180: CRLF or LF
+// line ends, quoted fields (quotes doubled) allowed in the header values and the rows.
 //
 // Strict: the first problem found is reported as one line naming the line number (missing column
 // row, wrong column names, wrong field count, non-numeric or non-finite field, non-integer mode,

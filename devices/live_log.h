@@ -1,7 +1,7 @@
 #pragma once
-// The live log of a session streamed to disk in the CSV format of design.md §7 (the header and
-// rows of csv_log.h): rows are buffered in memory and written and flushed once a second, so a
-// crash loses at most the last second and the loop never writes more than once a second.
+// The live log of a session streamed to disk in the CSV format of docs/architecture.md, "Logs" (the
+// header and rows of csv_log.h): rows are buffered in memory and written and flushed once a second,
+// so a crash loses at most the last second and the loop never writes more than once a second.
 #include <QByteArray>
 #include <QFile>
 #include <QString>

@@ -1,5 +1,5 @@
 // positioner-emulator: the ELMO drive and the E201-9B encoder on two pseudo-terminals, backed by
-// the simulated plant in real time (design.md §6, docs/emulator.md).
+// the simulated plant in real time (docs/architecture.md, "The real rig"; docs/emulator.md).
 #include <pthread.h>
 #include <sched.h>
 

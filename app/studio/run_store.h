@@ -1,6 +1,6 @@
 #pragma once
 // The runs of a studio session as a table model: moves of the live session, comparison runs and
-// runs loaded from CSV files, one row each, with their metrics (design.md §5).
+// runs loaded from CSV files, one row each, with their metrics (docs/architecture.md, "Metrics").
 //
 // Bounded memory: every run keeps its metrics and settings, but only the newest kDefaultMaxLogs
 // runs (and at most kDefaultMaxLogSamples samples over all of them) keep their log; older logs

@@ -1,6 +1,7 @@
 // positioner-plus-eval: the switching PID+ (ours, "switching-plus") against the paper's law
 // ("switching", robust sets (20)) on the same runs, split by payload, start distance and side,
-// judged by the shaft's count estimated from the readings (design.md §5 as changed for issue 11):
+// judged by the shaft's count estimated from the readings (docs/architecture.md, "Settled on the
+// shaft's count"):
 //   estimate = round(mean of the last 50 measured readings (0.5 s) / Δθ) (fewer at the start);
 //   settled  = the estimate stays within ±1 count of the target from the settling time to the end,
 //              for at least the last 1 s; settling time = last exit + T_s;

@@ -1,5 +1,5 @@
 #pragma once
-// A scenario fixes everything a run depends on (design.md §5).
+// A scenario fixes everything a run depends on (docs/architecture.md, "Metrics").
 #include <cstdint>
 #include <optional>
 #include <string>

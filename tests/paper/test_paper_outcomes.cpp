@@ -38,7 +38,8 @@ class PaperOutcomes : public QObject {
     m_options.seeds = 2;  // 16 starts × 2 seeds = 32 runs per case
   }
 
-  // design.md §3: one rigid inertia with the quasi-static curve (22) creeps instead of hunting.
+  // docs/plant-model.md: one rigid inertia with the quasi-static curve (22) creeps instead of
+  // hunting.
   void idealStribeckPidCreepsIntoTheBand() {
     const auto o =
         outcome(PaperFigure::kFig8, m_catalog.paperSetup("ideal-stribeck"), ControllerKind::kPid);

@@ -75,7 +75,8 @@ inline void compareMetrics(const Metrics& got, const Metrics& expected) {
   QCOMPARE(got.peakCurrentA, expected.peakCurrentA);
 }
 
-// Every setting a CSV log's header must carry (design.md §7), then the run's metrics.
+// Every setting a CSV log's header must carry (docs/architecture.md, "Logs"), then the run's
+// metrics.
 inline constexpr std::initializer_list<const char*> kCsvHeaderKeys = {
     "app",
     "start_time_utc",
