@@ -35,3 +35,8 @@ target_link_libraries(positioner_core PUBLIC Eigen3::Eigen PRIVATE positioner_wa
 find_package(Threads REQUIRED)
 target_link_libraries(positioner_core PUBLIC Threads::Threads)
 set_target_properties(positioner_core PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+# Proof that core links without Qt: an executable with positioner_core as its only library.
+add_executable(positioner_core_qt_free qt_free_check.cpp)
+target_link_libraries(positioner_core_qt_free PRIVATE positioner_core positioner_warnings)
+set_target_properties(positioner_core_qt_free PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "control/controller.h"
 #include "experiment/runner.h"
 #include "model/axis.h"
+#include "model/saturation.h"
 
 namespace ps {
 

@@ -1,6 +1,7 @@
-# QtTest suites, one executable per file, labelled by folder: tests/<label>/test_*.cpp.
+# QtTest suites, one executable per file, labelled by folder: tests/<label>/test_*.cpp. The
+# folders mirror the sources: cli/ holds the suites that run the positioner-cli binary.
 # CLI tests find the binary through POSITIONER_CLI.
-foreach(label core paper devices gui)
+foreach(label core paper devices gui cli)
   file(GLOB suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
   foreach(source ${suites})
     get_filename_component(name ${source} NAME_WE)
@@ -20,7 +21,7 @@ foreach(label core paper devices gui)
           POSITIONER_STUDIO="$<TARGET_FILE:positioner-studio>")
       endif()
     endif()
-    if(TARGET positioner-emulator AND (label STREQUAL "devices" OR label STREQUAL "gui"))
+    if(TARGET positioner-emulator AND (label STREQUAL "devices" OR label STREQUAL "gui" OR label STREQUAL "cli"))
       target_compile_definitions(${target} PRIVATE
         POSITIONER_EMULATOR="$<TARGET_FILE:positioner-emulator>")
     endif()
@@ -35,8 +36,12 @@ foreach(label core paper devices gui)
     # Suites that pace a loop in real time against the emulator judge faults in periods of
     # 10 ms, and the scripted-pty suite times replies in tens of ms: they run alone, so a
     # neighbouring suite's load does not stretch a period.
-    if(target MATCHES "^(devices_test_serial_devices|devices_test_serial_rig|devices_test_emulator|devices_test_cli_serial|devices_test_identify_serial|gui_test_device_panel)$")
+    if(target MATCHES "^(devices_test_serial_devices|devices_test_serial_rig|devices_test_emulator|cli_test_cli_serial|devices_test_identify_serial|gui_test_device_panel)$")
       set_tests_properties(${target} PROPERTIES RUN_SERIAL TRUE)
     endif()
   endforeach()
 endforeach()
+
+# core/ built and run with positioner_core as its only library (no Qt).
+add_test(NAME core_links_without_qt COMMAND positioner_core_qt_free)
+set_tests_properties(core_links_without_qt PROPERTIES LABELS core)

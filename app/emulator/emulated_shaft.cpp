@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "control/controller.h"
 #include "experiment/runner.h"
 #include "model/axis.h"
+#include "model/saturation.h"
 
 namespace ps::emu {
 

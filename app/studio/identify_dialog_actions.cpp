@@ -84,7 +84,7 @@ QString IdentifyDialog::applyToSimulatedRig() {
   m_plant->setScenario(*scenario);
   if (const QString problem = m_plant->problem(); !problem.isEmpty())
     return report(what, tr("the Plant panel refuses it: ") + problem);
-  emit m_plant->applyRequested();  // the panel's own Apply: MainWindow restarts the rig
+  m_plant->requestApply();  // as the panel's own Apply: MainWindow restarts the rig
   showStatus(tr("Plant panel: F_c %1 A, F_s %2 A, F_v %3 A/(deg/s), v_s %4 deg/s, δ_σ %5 "
                 "(friction scale %6); the simulated rig restarts with them.")
                  .arg(f.coulombA, 0, 'g', 5)

@@ -33,6 +33,9 @@ class PlantPanel : public QWidget {
   void setScenario(const Scenario& scenario);  // shows the plant side of a scenario
 
   void setNoiseEnabled(bool enabled);
+  // What the Apply button does, for a caller that set the fields (the identification wizard):
+  // emits applyRequested, which MainWindow answers by restarting the rig.
+  void requestApply() { emit applyRequested(); }
 
  signals:
   void applyRequested();  // the operator asked to restart the rig with these settings

@@ -1,6 +1,5 @@
 #include "control/controller.h"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,7 +17,5 @@ std::string PidGains::validateAssumption1() const {
     why << "Assumption 1 needs k_p*k_d > k_i, but k_p*k_d = " << kp * kd << " <= k_i = " << ki;
   return why.str();
 }
-
-double saturate(double currentA, double limitA) { return std::clamp(currentA, -limitA, limitA); }
 
 }  // namespace ps

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "model/saturation.h"
 #include "units.h"
 
 namespace ps {
@@ -40,8 +41,5 @@ class Controller {
   [[nodiscard]] virtual ControlOutput step(const ControlInput& in) = 0;
   [[nodiscard]] virtual std::string name() const = 0;
 };
-
-// Saturates a current at ±limit.
-[[nodiscard]] double saturate(double currentA, double limitA);
 
 }  // namespace ps

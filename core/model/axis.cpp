@@ -1,6 +1,6 @@
 #include "model/axis.h"
 
-#include "control/controller.h"
+#include "model/saturation.h"
 
 namespace ps {
 
