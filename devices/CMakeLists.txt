@@ -1,4 +1,6 @@
-# I/O: presets from resources/, logs to files, the rigs and their serial devices.
+# I/O: presets from resources/, logs to files, the rigs and their serial devices. The codecs
+# they speak are a library of their own (codecs/).
+add_subdirectory(codecs)
 file(GLOB device_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 add_library(positioner_devices STATIC ${device_sources})
 qt_add_resources(positioner_devices "presets"
@@ -6,4 +8,4 @@ qt_add_resources(positioner_devices "presets"
   BASE "${PROJECT_SOURCE_DIR}/resources"
   FILES "${PROJECT_SOURCE_DIR}/resources/presets.json")
 target_include_directories(positioner_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(positioner_devices PUBLIC positioner_core Qt6::Core Qt6::SerialPort PRIVATE positioner_warnings)
+target_link_libraries(positioner_devices PUBLIC positioner_core positioner_codecs Qt6::Core Qt6::SerialPort PRIVATE positioner_warnings)

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "e201_codec.h"
+#include "codecs/e201_codec.h"
 #include "serial_settings.h"
 
 namespace ps {

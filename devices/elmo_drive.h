@@ -23,7 +23,7 @@
 #include <string>
 #include <string_view>
 
-#include "elmo_reply_parser.h"
+#include "codecs/elmo_reply_parser.h"
 #include "serial_settings.h"
 
 namespace ps {

@@ -1,7 +1,8 @@
 #pragma once
-// Settings of the serial rig (design.md §6): the two ports, their line settings and the time
-// budgets of one control period. Defaults: Table I for the drive (57600 8N1, 1000 ms set-up
-// reply timeout), Table II for the encoder (2,000,000 baud, the E201's USB virtual port).
+// Settings of the serial rig (docs/architecture.md, The real rig): the two ports, their line
+// settings and the time budgets of one control period. Defaults: Table I for the drive (57600 8N1,
+// 1000 ms set-up reply timeout), Table II for the encoder (2,000,000 baud, the E201's USB virtual
+// port).
 //
 // One 10 ms period over the serial path: read() polls the encoder (≤ encoder.replyTimeoutMs)
 // and commandCurrent() writes TC plus one monitoring query and waits for their replies
@@ -9,7 +10,7 @@
 // validate() requires replyTimeoutMs + periodWaitMs ≤ 90 % of the period.
 #include <string>
 
-#include "e201_codec.h"
+#include "codecs/e201_codec.h"
 
 namespace ps {
 

@@ -1,6 +1,7 @@
-# libFuzzer targets for the two protocol codecs (docs/fuzzing.md). They compile only the codec
-# sources of devices/ (plain C++20, no Qt) with clang's fuzzer, address and undefined-behaviour
-# sanitizers. Built through the `fuzz` preset (POSITIONER_FUZZ=ON), or on their own without Qt:
+# libFuzzer targets for the two protocol codecs (docs/fuzzing.md). They compile the source list
+# of positioner_codecs (devices/codecs/codec_sources.cmake: plain C++20, no Qt) with clang's
+# fuzzer, address and undefined-behaviour sanitizers. Built through the `fuzz` preset
+# (POSITIONER_FUZZ=ON), or on their own without Qt:
 #   cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++
 cmake_minimum_required(VERSION 3.25)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
@@ -16,14 +17,12 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_CXX_COMPILER=clang++ (or use the `fuzz` preset).")
 endif()
 
-set(codec_dir ${CMAKE_CURRENT_SOURCE_DIR}/../devices)
+include(${CMAKE_CURRENT_SOURCE_DIR}/../devices/codecs/codec_sources.cmake)
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 set(warnings -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
 
-add_library(positioner_codecs_fuzz STATIC
-  ${codec_dir}/biss_crc.cpp ${codec_dir}/e201_codec.cpp
-  ${codec_dir}/elmo_codec.cpp ${codec_dir}/elmo_reply_parser.cpp)
-target_include_directories(positioner_codecs_fuzz PUBLIC ${codec_dir})
+add_library(positioner_codecs_fuzz STATIC ${codec_sources})
+target_include_directories(positioner_codecs_fuzz PUBLIC ${codec_include_dir})
 target_compile_options(positioner_codecs_fuzz PRIVATE -fsanitize=fuzzer-no-link ${warnings}
                        PUBLIC ${sanitizers})
 target_link_options(positioner_codecs_fuzz PUBLIC -fsanitize=address,undefined)

@@ -18,8 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include "elmo_codec.h"
-#include "elmo_reply_parser.h"
+#include "codecs/elmo_codec.h"
+#include "codecs/elmo_reply_parser.h"
 
 using namespace ps;
 

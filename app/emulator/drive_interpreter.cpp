@@ -5,7 +5,7 @@
 #include <cmath>
 #include <optional>
 
-#include "elmo_codec.h"
+#include "codecs/elmo_codec.h"
 #include "units.h"
 
 namespace ps::emu {

@@ -1,6 +1,6 @@
 #include "drive_responder.h"
 
-#include "elmo_codec.h"
+#include "codecs/elmo_codec.h"
 
 namespace ps::emu {
 

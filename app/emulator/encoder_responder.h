@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "e201_codec.h"
+#include "codecs/e201_codec.h"
 #include "emulated_shaft.h"
 #include "fault_set.h"
 

@@ -1,16 +1,16 @@
-// The E201-9B BiSS-C codec (design.md §6): the poll byte, the incremental line reader over
-// recorded byte streams (CR LF, LF, CR; split, merged, byte at a time), validation, the 6-bit CRC
-// against a reference written here from the polynomial's definition, decoding and the frame
-// builder, every error path and the buffer bound.
+// The E201-9B BiSS-C codec (docs/architecture.md, The real rig): the poll byte, the incremental
+// line reader over recorded byte streams (CR LF, LF, CR; split, merged, byte at a time),
+// validation, the 6-bit CRC against a reference written here from the polynomial's definition,
+// decoding and the frame builder, every error path and the buffer bound.
 #include <QtTest>
 
 #include <random>
 #include <string>
 #include <vector>
 
-#include "biss_crc.h"
 #include "codec_support.h"
-#include "e201_codec.h"
+#include "codecs/biss_crc.h"
+#include "codecs/e201_codec.h"
 
 using namespace ps;
 

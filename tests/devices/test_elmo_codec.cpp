@@ -1,6 +1,7 @@
-// The SimplIQ codec (design.md §6, Table I): command encoding, the incremental reply parser over
-// recorded byte streams (split, merged and byte-at-a-time reads, echo on and off), every error
-// path (? replies with EC, echo mismatch, garbage, the 256-byte bound) and the typed decoders.
+// The SimplIQ codec (docs/architecture.md, The real rig; Table I): command encoding, the
+// incremental reply parser over recorded byte streams (split, merged and byte-at-a-time reads, echo
+// on and off), every error path (? replies with EC, echo mismatch, garbage, the 256-byte bound) and
+// the typed decoders.
 #include <QtTest>
 
 #include <locale>
@@ -9,8 +10,8 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "elmo_codec.h"
-#include "elmo_reply_parser.h"
+#include "codecs/elmo_codec.h"
+#include "codecs/elmo_reply_parser.h"
 
 using namespace ps;
 

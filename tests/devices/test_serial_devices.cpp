@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "e201_codec.h"
+#include "codecs/e201_codec.h"
+#include "codecs/elmo_codec.h"
 #include "e201_encoder.h"
-#include "elmo_codec.h"
 #include "elmo_drive.h"
 #include "rig_watchdog.h"
 #include "serial_settings.h"

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "elmo_codec.h"
+#include "codecs/elmo_codec.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "elmo_reply_parser.h"
+#include "codecs/elmo_reply_parser.h"
 
 #include <utility>
 

@@ -1,6 +1,7 @@
 #pragma once
 // The RLS E201-9B (BiSS-C) USB interface, as a pure codec: bytes in, typed frames out. No I/O,
-// no Qt, no threads, so it is unit tested and fuzzed on its own (design.md §2, §6).
+// no Qt, no threads, so it is unit tested and fuzzed on its own (docs/architecture.md, Layers and
+// The real rig).
 //
 // Protocol: the host sends the poll byte '4'; the interface answers with the 64-bit BiSS frame
 // as 16 ASCII hex characters and a line end (CR LF expected; LF alone or CR alone accepted).
@@ -14,7 +15,7 @@
 //  - RLS BiSS-C encoders send two status bits after the position, error (nE) then warning (nW),
 //    both active low (0 means error / warning);
 //  - this rig's encoder has 20 single-turn bits on the output shaft and no multiturn
-//    (design.md §3, Table II).
+//    (docs/architecture.md, Units; Table II).
 // So by default: position = bits 63..44, error = bit 43, warning = bit 42, CRC = bits 41..36,
 // CRC over bits 63..42, bits 35..0 unused (sent as 0 by the builder, ignored by the decoder).
 #include <cstddef>

@@ -1,4 +1,4 @@
-#include "elmo_codec.h"
+#include "codecs/elmo_codec.h"
 
 #include <array>
 #include <charconv>

@@ -1,9 +1,9 @@
-#include "e201_codec.h"
+#include "codecs/e201_codec.h"
 
 #include <cmath>
 #include <utility>
 
-#include "biss_crc.h"
+#include "codecs/biss_crc.h"
 
 namespace ps {
 namespace {

@@ -1,7 +1,8 @@
 #pragma once
 // The ELMO SimplIQ serial protocol (RS-232, Table I), as a pure codec: commands out, bytes in,
 // typed replies out. No I/O, no Qt, no threads, so it is unit tested and fuzzed on its own.
-// Every protocol fact lives here (design.md §6; SimplIQ Command Reference, EC and MF pages):
+// Every protocol fact lives here (docs/architecture.md, The real rig; SimplIQ Command Reference, EC
+// and MF pages):
 //  - a command is two upper-case letters, an optional [index], an optional =value, then ';';
 //  - with echo on (the default, EO=1) the drive echoes every character of the command, then
 //    sends the value (empty for an assignment) and ';': "IQ;" → "IQ;0.25;", "MO=1;" → "MO=1;;";

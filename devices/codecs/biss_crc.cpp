@@ -1,4 +1,4 @@
-#include "biss_crc.h"
+#include "codecs/biss_crc.h"
 
 namespace ps {
 
