@@ -24,6 +24,11 @@ std::string fixed(double value, int decimals) {
   return {text, end};
 }
 
+// fixed(), or "-" for a figure not measured yet (NaN).
+std::string fixedOrDash(double value, int decimals) {
+  return std::isfinite(value) ? fixed(value, decimals) : "-";
+}
+
 // The watchdog's timeout; settings that do not validate never reach an armed watchdog.
 std::chrono::steady_clock::duration watchdogTimeout(const SerialSettings& settings) {
   double s = settings.periodS * settings.watchdogPeriods;
@@ -310,6 +315,34 @@ SerialRigStatus SerialRig::status() const {
   s.encoderPosition = m_previousPosition.value_or(0);
   s.encoderWarning = m_lastPoll.ok() && m_lastPoll.frame.warning;
   return s;
+}
+
+std::vector<RigDeviceStatus> SerialRig::deviceStatus() const {
+  const SerialRigStatus s = status();
+  const std::string fault = faultText();
+
+  RigDeviceStatus drive;
+  drive.device = "drive";
+  drive.port = m_settings.drive.path;
+  drive.open = s.driveOpen;
+  if (s.driveOpen) {
+    drive.detail = "version " + (s.driveVersion.empty() ? std::string("?") : s.driveVersion);
+    drive.detail += ", IQ " + (s.driveCurrentA ? fixedOrDash(*s.driveCurrentA, 3) + " A" : "-");
+    if (std::isfinite(s.torqueReplyMs))
+      drive.detail += ", TC echo " + fixedOrDash(s.torqueReplyMs, 2) + " ms";
+  }
+  // The watchdog stops the motor through the drive: its fault is shown there.
+  if (fault.starts_with("drive") || fault.starts_with("watchdog")) drive.problem = fault;
+
+  RigDeviceStatus encoder;
+  encoder.device = "encoder";
+  encoder.port = m_settings.encoder.path;
+  encoder.open = s.encoderOpen;
+  if (s.encoderOpen)
+    encoder.detail = "latency " + fixedOrDash(s.encoderLatencyMs, 2) + " ms, count " +
+                     std::to_string(s.encoderPosition) + (s.encoderWarning ? ", warning bit" : "");
+  encoder.problem = fault.starts_with("encoder") ? fault : s.encoderProblem;
+  return {drive, encoder};
 }
 
 }  // namespace ps

@@ -1,7 +1,7 @@
 #pragma once
-// The real rig behind the Rig interface (design.md §6): an ELMO drive and an E201 encoder on
-// two serial ports. Create, connect and use it on the control loop's thread; only its watchdog
-// runs on a thread of its own (rig_watchdog.h, docs/serial-rig.md).
+// The real rig behind the Rig interface (docs/architecture.md, The real rig): an ELMO drive and an
+// E201 encoder on two serial ports. Create, connect and use it on the control loop's thread; only
+// its watchdog runs on a thread of its own (rig_watchdog.h, docs/serial-rig.md).
 //
 // Per period the loop calls read() (one encoder transaction, plus the drive replies that came
 // in) and commandCurrent() (TC and one monitoring query, their replies awaited ≤ periodWaitMs).
@@ -12,12 +12,12 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "e201_encoder.h"
 #include "elmo_drive.h"
 #include "rig.h"
 #include "rig_watchdog.h"
-#include "serial_rig_status_text.h"
 #include "serial_settings.h"
 
 namespace ps {
@@ -55,9 +55,9 @@ class SerialRig : public Rig {
   [[nodiscard]] std::string faultText() const override;
   [[nodiscard]] std::string clearFault() override;
 
-  [[nodiscard]] std::vector<RigDeviceStatus> deviceStatus() const override {
-    return serialDeviceStatus(*this);
-  }
+  // The drive (open, VR answer, last IQ, TC → echo time) and the encoder (open, last poll's
+  // latency, raw count, last problem); the rig's fault goes to the device it names.
+  [[nodiscard]] std::vector<RigDeviceStatus> deviceStatus() const override;
 
   [[nodiscard]] const SerialSettings& settings() const { return m_settings; }
   [[nodiscard]] SerialRigStatus status() const;
