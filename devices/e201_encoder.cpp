@@ -1,13 +1,8 @@
 #include "e201_encoder.h"
 
-#include "serial_port_open.h"
+#include "serial_byte_port.h"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,11 +17,14 @@ double millis(E201Encoder::Clock::duration d) {
 }  // namespace
 
 E201Encoder::E201Encoder(EncoderPortSettings settings)
-    : m_settings(std::move(settings)), m_codec(m_settings.layout) {}
+    : E201Encoder(std::move(settings), std::make_unique<SerialBytePort>()) {}
+
+E201Encoder::E201Encoder(EncoderPortSettings settings, std::unique_ptr<BytePort> port)
+    : m_settings(std::move(settings)), m_codec(m_settings.layout), m_port(std::move(port)) {}
 
 E201Encoder::~E201Encoder() { close(); }
 
-bool E201Encoder::isOpen() const { return m_port && m_port->isOpen(); }
+bool E201Encoder::isOpen() const { return m_port->isOpen(); }
 
 double E201Encoder::angleDeg(std::uint64_t position, int positionBits) {
   const double counts = std::ldexp(1.0, positionBits);
@@ -37,28 +35,22 @@ double E201Encoder::angleDeg(std::uint64_t position, int positionBits) {
 std::string E201Encoder::open() {
   close();
   if (!m_codec.layoutError().empty()) return "encoder: bit layout: " + m_codec.layoutError();
-  OpenedPort opened = openSerialPort8N1("encoder", m_settings.path, m_settings.baudRate);
-  if (!opened.port) return opened.error;
-  m_port = std::move(opened.port);
+  if (std::string why = m_port->open("encoder", m_settings.path, m_settings.baudRate); !why.empty())
+    return why;
   m_codec.reset();
   return {};
 }
 
 void E201Encoder::close() {
-  if (m_port) m_port->close();
-  m_port.reset();
+  m_port->close();
   m_codec.reset();
 }
 
 std::string E201Encoder::portProblem() {
   if (!isOpen()) return "the port is closed";
-  const QSerialPort::SerialPortError error = m_port->error();
-  if (error == QSerialPort::NoError) return {};
-  if (error == QSerialPort::TimeoutError) {
-    m_port->clearError();
-    return {};
-  }
-  return "the port failed, hung up or unplugged (" + m_port->errorString().toStdString() + ")";
+  const std::string failure = m_port->failure();
+  if (failure.empty()) return {};
+  return "the port failed, hung up or unplugged (" + failure + ")";
 }
 
 EncoderPoll E201Encoder::poll() {
@@ -79,20 +71,13 @@ EncoderPoll E201Encoder::poll() {
   const char poll = E201Codec::kPollByte;
   const Clock::time_point start = Clock::now();
   out.requestedAt = start;
-  ssize_t written = -1;
-  do {
-    written = ::write(static_cast<int>(m_port->handle()), &poll, 1);
-  } while (written < 0 && errno == EINTR);
-  if (written != 1)
-    return fail(EncoderPoll::Result::kPortError,
-                std::string("cannot write the poll: ") +
-                    (written < 0 ? std::strerror(errno) : "output full"));
+  // No wait for room: one byte that does not fit is a port problem at once.
+  if (std::string why = m_port->write(std::string_view(&poll, 1), 0); !why.empty())
+    return fail(EncoderPoll::Result::kPortError, "cannot write the poll: " + why);
 
   const Clock::time_point deadline = start + std::chrono::milliseconds(m_settings.replyTimeoutMs);
   for (;;) {
-    const QByteArray data = m_port->readAll();
-    const std::vector<E201Reply> replies =
-        m_codec.feed(std::string_view(data.constData(), static_cast<std::size_t>(data.size())));
+    const std::vector<E201Reply> replies = m_codec.feed(m_port->readAll());
     if (!replies.empty()) {
       const E201Reply& reply = replies.front();
       out.latencyMs = millis(Clock::now() - start);

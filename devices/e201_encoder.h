@@ -1,13 +1,14 @@
 #pragma once
-// The RLS E201-9B (BiSS-C) interface on its serial port (design.md §6). E201Codec validates and
-// decodes; this class only moves bytes and keeps time. Used synchronously from the control
-// loop's thread (QSerialPort is not thread safe), one transaction per control period.
-#include <QSerialPort>
+// The RLS E201-9B (BiSS-C) interface on its serial port (docs/architecture.md, The real rig).
+// E201Codec validates and decodes; a BytePort (the real serial port by default) carries the
+// bytes; this class only moves them and keeps time. Used synchronously from the control loop's
+// thread, one transaction per control period.
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "byte_port.h"
 #include "codecs/e201_codec.h"
 #include "serial_settings.h"
 
@@ -34,7 +35,8 @@ class E201Encoder {
  public:
   using Clock = std::chrono::steady_clock;
 
-  explicit E201Encoder(EncoderPortSettings settings);
+  explicit E201Encoder(EncoderPortSettings settings);  // on the serial port settings.path names
+  E201Encoder(EncoderPortSettings settings, std::unique_ptr<BytePort> port);  // port: not null
   ~E201Encoder();
   E201Encoder(const E201Encoder&) = delete;
   E201Encoder& operator=(const E201Encoder&) = delete;
@@ -58,7 +60,7 @@ class E201Encoder {
 
   EncoderPortSettings m_settings;
   E201Codec m_codec;
-  std::unique_ptr<QSerialPort> m_port;
+  std::unique_ptr<BytePort> m_port;
 };
 
 }  // namespace ps

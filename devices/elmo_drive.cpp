@@ -1,14 +1,9 @@
 #include "elmo_drive.h"
 
-#include "serial_port_open.h"
+#include "serial_byte_port.h"
 
-#include <poll.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <utility>
 
 namespace ps {
@@ -39,11 +34,14 @@ double torqueValue(const std::string& command) {
 }  // namespace
 
 ElmoDrive::ElmoDrive(DrivePortSettings settings)
-    : m_settings(std::move(settings)), m_lastTorqueReplyMs(std::nan("")) {}
+    : ElmoDrive(std::move(settings), std::make_unique<SerialBytePort>()) {}
+
+ElmoDrive::ElmoDrive(DrivePortSettings settings, std::unique_ptr<BytePort> port)
+    : m_settings(std::move(settings)), m_port(std::move(port)), m_lastTorqueReplyMs(std::nan("")) {}
 
 ElmoDrive::~ElmoDrive() { close(); }
 
-bool ElmoDrive::isOpen() const { return m_port && m_port->isOpen(); }
+bool ElmoDrive::isOpen() const { return m_port->isOpen(); }
 
 std::string ElmoDrive::onPath(const std::string& what) const {
   return what + " on " + m_settings.path;
@@ -57,12 +55,11 @@ void ElmoDrive::setFault(FaultKind kind, const std::string& what) {
 
 std::string ElmoDrive::open() {
   close();
-  OpenedPort opened = openSerialPort8N1("drive", m_settings.path, m_settings.baudRate);
-  if (!opened.port) return opened.error;
-  m_port = std::move(opened.port);
+  if (std::string why = m_port->open("drive", m_settings.path, m_settings.baudRate); !why.empty())
+    return why;
   {
     const std::lock_guard lock(m_writeMutex);
-    m_fd = static_cast<int>(m_port->handle());
+    m_writable = true;
   }
   // Echo on whatever the drive's stored setting: with EO=0 it answers ";", with EO=1 "EO=1;;";
   // either way the answer is drained and from here on every reply is echoed.
@@ -103,10 +100,9 @@ std::string ElmoDrive::open() {
 void ElmoDrive::close() {
   {
     const std::lock_guard lock(m_writeMutex);
-    m_fd = -1;
+    m_writable = false;
   }
-  if (m_port) m_port->close();
-  m_port.reset();
+  m_port->close();
   m_parser.reset();
   m_sent.clear();
   m_transactReply.reset();
@@ -120,25 +116,9 @@ void ElmoDrive::close() {
 
 std::string ElmoDrive::writeRaw(std::string_view bytes) {
   const std::lock_guard lock(m_writeMutex);
-  if (m_fd < 0) return "drive: the port is not open";
-  const Clock::time_point deadline = Clock::now() + Ms(kWriteTimeoutMs);
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(m_fd, bytes.data(), bytes.size());
-    if (n > 0) {
-      bytes.remove_prefix(static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      const int waitMs = remainingMs(deadline);
-      if (waitMs == 0)
-        return "drive: output blocked for " + std::to_string(kWriteTimeoutMs) + " ms";
-      pollfd pfd{m_fd, POLLOUT, 0};
-      (void)::poll(&pfd, 1, waitMs);
-      continue;
-    }
-    return std::string("drive: cannot write: ") + std::strerror(errno);
-  }
+  if (!m_writable) return "drive: the port is not open";
+  if (std::string why = m_port->write(bytes, kWriteTimeoutMs); !why.empty())
+    return "drive: cannot write: " + why;
   return {};
 }
 
@@ -163,12 +143,10 @@ void ElmoDrive::emergencyStop() {
 
 void ElmoDrive::readAvailable() {
   if (!isOpen()) return;
-  // Without an event loop nothing moves the kernel's bytes into QSerialPort: poll once.
-  if (m_port->bytesAvailable() == 0) (void)m_port->waitForReadyRead(0);
-  const QByteArray data = m_port->readAll();
-  if (data.isEmpty()) return;
+  (void)m_port->waitForReadyRead(0);  // without an event loop, this is what brings bytes in
+  const std::string bytes = m_port->readAll();
+  if (bytes.empty()) return;
   const Clock::time_point now = Clock::now();
-  const std::string_view bytes(data.constData(), static_cast<std::size_t>(data.size()));
   m_recent.append(bytes);
   if (m_recent.size() > kRecentBytes) m_recent.erase(0, m_recent.size() - kRecentBytes);
   for (const ElmoReply& reply : m_parser.feed(bytes)) dispatch(reply, now);
@@ -181,11 +159,8 @@ bool ElmoDrive::pump(Clock::time_point deadline, const std::function<bool()>& do
       setFault(FaultKind::kLink, "drive: the port closed");
       return false;
     }
-    if (const auto error = m_port->error(); error == QSerialPort::TimeoutError) {
-      m_port->clearError();
-    } else if (error != QSerialPort::NoError) {
-      setFault(FaultKind::kLink, "drive: the port failed, hung up or unplugged (" +
-                                     m_port->errorString().toStdString() + ")");
+    if (const std::string failure = m_port->failure(); !failure.empty()) {
+      setFault(FaultKind::kLink, "drive: the port failed, hung up or unplugged (" + failure + ")");
       return false;
     }
     if (done()) return true;
@@ -272,7 +247,7 @@ void ElmoDrive::drainQuiet(int quietMs, int maxMs) {
   const Clock::time_point deadline = Clock::now() + Ms(maxMs);
   (void)m_port->readAll();
   while (remainingMs(deadline) > 0 && m_port->waitForReadyRead(quietMs)) (void)m_port->readAll();
-  m_port->clearError();
+  m_port->clearFailure();
 }
 
 std::string ElmoDrive::motorOn() {

@@ -1,18 +1,18 @@
 #pragma once
-// The ELMO drive on its serial port (SimplIQ, Table I; design.md §6). The bytes are built and
-// parsed by ElmoCodec / ElmoReplyParser; this class only moves them and keeps time.
+// The ELMO drive on its serial port (SimplIQ, Table I; docs/architecture.md, The real rig). The
+// bytes are built and parsed by ElmoCodec / ElmoReplyParser and carried by a BytePort (the real
+// serial port by default); this class only moves them and keeps time.
 //
-// Threading: created, opened and used on the control loop's thread (QSerialPort is not thread
-// safe), synchronously, with waitForReadyRead bounded by per-call deadlines. The one exception
-// is emergencyStop(), callable from any thread (the watchdog's): every write to the drive, the
-// loop's too, goes through ::write on the port's descriptor under one mutex, so the watchdog's
-// bytes never land inside a command of the loop's.
+// Threading: created, opened and used on the control loop's thread, synchronously, with
+// waitForReadyRead bounded by per-call deadlines. The one exception is emergencyStop(), callable
+// from any thread (the watchdog's): every write to the drive, the loop's too, goes through the
+// port's write() under one mutex, so the watchdog's bytes never land inside a command of the
+// loop's.
 //
 // Per period (sendTorque): "TC=<A>;" and one monitoring query, IQ and SR in turn, then a wait
 // of at most periodWaitMs for both replies (docs/serial-rig.md gives the byte budget at 57600
 // baud). Replies that miss the wait are matched later; a command unanswered for
 // silenceTimeoutMs is a fault.
-#include <QSerialPort>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -23,6 +23,7 @@
 #include <string>
 #include <string_view>
 
+#include "byte_port.h"
 #include "codecs/elmo_reply_parser.h"
 #include "serial_settings.h"
 
@@ -38,7 +39,8 @@ class ElmoDrive {
     kRefused,  // a '?' reply or a status register with a problem: the drive talks, ask it why
   };
 
-  explicit ElmoDrive(DrivePortSettings settings);
+  explicit ElmoDrive(DrivePortSettings settings);  // on the serial port settings.path names
+  ElmoDrive(DrivePortSettings settings, std::unique_ptr<BytePort> port);  // port: not null
   ~ElmoDrive();
   ElmoDrive(const ElmoDrive&) = delete;
   ElmoDrive& operator=(const ElmoDrive&) = delete;
@@ -105,7 +107,7 @@ class ElmoDrive {
   [[nodiscard]] std::string onPath(const std::string& what) const;
 
   DrivePortSettings m_settings;
-  std::unique_ptr<QSerialPort> m_port;
+  std::unique_ptr<BytePort> m_port;
   ElmoReplyParser m_parser;
   std::deque<Sent> m_sent;  // mirrors the parser's pending commands, with their send times
   std::optional<ElmoReply> m_transactReply;
@@ -121,8 +123,8 @@ class ElmoDrive {
   std::uint64_t m_torqueCount = 0;
   unsigned m_monitorTurn = 0;
 
-  std::mutex m_writeMutex;  // guards m_fd: every write, the watchdog's too
-  int m_fd = -1;
+  std::mutex m_writeMutex;  // held for every write, the watchdog's too; guards m_writable
+  bool m_writable = false;  // open, and not yet being closed
 };
 
 }  // namespace ps
