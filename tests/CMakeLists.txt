@@ -33,9 +33,10 @@ foreach(label core paper devices gui)
     set_tests_properties(${target} PROPERTIES LABELS ${label}
                          ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
     # Suites that pace a loop in real time against the emulator judge faults in periods of
-    # 10 ms, and the scripted-pty suite times replies in tens of ms: they run alone, so a
-    # neighbouring suite's load does not stretch a period.
-    if(target MATCHES "^(devices_test_serial_devices|devices_test_serial_rig|devices_test_emulator|devices_test_cli_serial|devices_test_identify_serial|gui_test_device_panel)$")
+    # 10 ms, the scripted-pty suite times replies in tens of ms and the watchdog's is fed every
+    # 5 ms: they run alone, so a neighbouring suite's load does not stretch a period. The
+    # in-process scripted suite (devices_test_serial_devices) needs neither ptys nor a pace.
+    if(target MATCHES "^(devices_test_serial_pty|devices_test_rig_watchdog|devices_test_serial_rig|devices_test_emulator|devices_test_cli_serial|devices_test_identify_serial|gui_test_device_panel)$")
       set_tests_properties(${target} PROPERTIES RUN_SERIAL TRUE)
     endif()
   endforeach()

@@ -1,17 +1,13 @@
-// ElmoDrive and E201Encoder over real pseudo-terminals (openpty) against a scripted peer on the
-// master side: split and merged replies, echo mismatch, '?' then EC, timeouts, stale frames,
-// a configurable bit layout. Also the watchdog and the settings' validation.
-#include <pty.h>
-#include <termios.h>
-#include <unistd.h>
-
-#include <poll.h>
+// ElmoDrive and E201Encoder against a scripted peer in-process (tests/support/scripted_peer.h,
+// behind the BytePort seam): split and merged replies, echo mismatch, '?' then EC, timeouts,
+// frames whole and split, bad frames, a configurable bit layout. Also the settings' validation.
+// No pty and no peer thread, so the suite runs beside the others; the real serial port is
+// test_serial_pty's.
 #include <QtTest>
-#include <atomic>
+#include <algorithm>
 #include <chrono>
-#include <functional>
 #include <memory>
-#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -22,122 +18,14 @@
 #include "codecs/elmo_codec.h"
 #include "e201_encoder.h"
 #include "elmo_drive.h"
-#include "rig_watchdog.h"
+#include "scripted_peer.h"
 #include "serial_settings.h"
 
 using namespace ps;
+using namespace ps::test;
 using namespace std::chrono_literals;
 
 namespace {
-
-struct Chunk {
-  std::string bytes;
-  int delayMs = 0;  // before writing these bytes
-};
-
-// The device side of a pty pair. Requests are cut at `terminator` (';' for the drive) or taken
-// one byte each (terminator 0, the encoder's '4'); the handler answers each on this thread.
-class ScriptedPeer {
- public:
-  using Handler = std::function<std::vector<Chunk>(const std::string& request)>;
-
-  explicit ScriptedPeer(char terminator) : m_terminator(terminator) {
-    char name[128] = {};
-    if (::openpty(&m_master, &m_slave, name, nullptr, nullptr) != 0) qFatal("openpty failed");
-    termios tio{};
-    ::tcgetattr(m_slave, &tio);
-    ::cfmakeraw(&tio);
-    ::tcsetattr(m_slave, TCSANOW, &tio);
-    m_path = name;
-    m_thread = std::thread([this] { run(); });
-  }
-  ~ScriptedPeer() {
-    m_stop = true;
-    m_thread.join();
-    ::close(m_master);
-    ::close(m_slave);
-  }
-  ScriptedPeer(const ScriptedPeer&) = delete;
-  ScriptedPeer& operator=(const ScriptedPeer&) = delete;
-
-  [[nodiscard]] const std::string& path() const { return m_path; }
-  void setHandler(Handler handler) {
-    const std::lock_guard lock(m_mutex);
-    m_handler = std::move(handler);
-  }
-  [[nodiscard]] std::vector<std::string> log() const {
-    const std::lock_guard lock(m_mutex);
-    return m_log;
-  }
-
- private:
-  void run() {
-    std::string request;
-    while (!m_stop) {
-      pollfd pfd{m_master, POLLIN, 0};
-      if (::poll(&pfd, 1, 2) <= 0 || (pfd.revents & POLLIN) == 0) continue;
-      char buffer[256];
-      const ssize_t n = ::read(m_master, buffer, sizeof buffer);
-      for (ssize_t i = 0; i < n; ++i) {
-        request += buffer[i];
-        if (m_terminator != 0 && buffer[i] != m_terminator) continue;
-        answer(request);
-        request.clear();
-      }
-    }
-  }
-  void answer(const std::string& request) {
-    Handler handler;
-    {
-      const std::lock_guard lock(m_mutex);
-      m_log.push_back(request);
-      handler = m_handler;
-    }
-    if (!handler) return;
-    for (const Chunk& chunk : handler(request)) {
-      if (chunk.delayMs > 0) std::this_thread::sleep_for(std::chrono::milliseconds(chunk.delayMs));
-      if (::write(m_master, chunk.bytes.data(), chunk.bytes.size()) < 0) return;
-    }
-  }
-
-  char m_terminator;
-  int m_master = -1;
-  int m_slave = -1;
-  std::string m_path;
-  mutable std::mutex m_mutex;
-  Handler m_handler;
-  std::vector<std::string> m_log;
-  std::atomic<bool> m_stop{false};
-  std::thread m_thread;
-};
-
-// A well-behaved drive with echo: values for the queries, empty for assignments.
-std::string driveValue(const std::string& command, bool motorOn) {
-  if (command == "VR;") return "peer drive 1.0";
-  if (command == "IQ;") return "0.25";
-  if (command == "SR;") return motorOn ? "16" : "0";
-  if (command == "MF;" || command == "EC;") return "0";
-  return {};
-}
-
-ScriptedPeer::Handler goodDrive() {
-  auto motorOn = std::make_shared<bool>(false);
-  return [motorOn](const std::string& command) -> std::vector<Chunk> {
-    if (command == "MO=1;") *motorOn = true;
-    if (command == "MO=0;") *motorOn = false;
-    return {{command + driveValue(command, *motorOn) + ";"}};
-  };
-}
-
-// A good drive, except for the commands `special` answers (nullopt: the good answer).
-ScriptedPeer::Handler driveWith(
-    std::function<std::optional<std::vector<Chunk>>(const std::string&)> special) {
-  auto good = goodDrive();
-  return [good, special](const std::string& command) {
-    if (auto answer = special(command)) return *answer;
-    return good(command);
-  };
-}
 
 DrivePortSettings driveSettings(const ScriptedPeer& peer) {
   DrivePortSettings s;
@@ -146,7 +34,6 @@ DrivePortSettings driveSettings(const ScriptedPeer& peer) {
   return s;
 }
 
-// Generous timeouts: the peer thread shares two loaded cores with builds.
 EncoderPortSettings encoderSettings(const ScriptedPeer& peer, int replyTimeoutMs = 50) {
   EncoderPortSettings s;
   s.path = peer.path();
@@ -170,20 +57,6 @@ class TestSerialDevices : public QObject {
   Q_OBJECT
 
  private slots:
-  void driveOpensIdentifiesAndSetsTorqueMode() {
-    ScriptedPeer peer(';');
-    peer.setHandler(goodDrive());
-    ElmoDrive drive(driveSettings(peer));
-    QCOMPARE(drive.open(), std::string());
-    QCOMPARE(drive.version(), std::string("peer drive 1.0"));
-    const std::vector<std::string> expected = {"EO=1;", "VR;", "MO=0;", "UM=1;"};
-    QCOMPARE(peer.log(), expected);
-    QCOMPARE(drive.motorOn(), std::string());
-    const std::vector<std::string> full = {"EO=1;", "VR;",   "MO=0;", "UM=1;",
-                                           "MO=1;", "TC=0;", "SR;"};
-    QCOMPARE(peer.log(), full);
-  }
-
   void driveOpenSurvivesALateEchoAnswer() {
     // The answer to EO=1 comes after the host's 20 ms quiet window (a stalled host or drive):
     // VR's echo trips over it, and the drive asks once more instead of refusing the port.
@@ -192,7 +65,7 @@ class TestSerialDevices : public QObject {
       if (c == "EO=1;") return std::vector<Chunk>{{"EO=1;;", 60}};
       return std::nullopt;
     }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.version(), std::string("peer drive 1.0"));
     const std::vector<std::string> expected = {"EO=1;", "VR;", "VR;", "MO=0;", "UM=1;"};
@@ -213,7 +86,7 @@ class TestSerialDevices : public QObject {
             return std::vector<Chunk>{{"EO=1;;VR;peer drive 1.0;"}};
           return std::nullopt;
         }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.version(), std::string("peer drive 1.0"));
     QCOMPARE(drive.fault(), std::string());
@@ -224,7 +97,7 @@ class TestSerialDevices : public QObject {
 
   void driveOpenTimesOutOnASilentPort() {
     ScriptedPeer peer(';');
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     const std::string why = drive.open();
     QVERIFY2(contains(why, "no reply to VR; within 300 ms"), why.c_str());
     QVERIFY2(contains(why, peer.path().c_str()), why.c_str());
@@ -237,6 +110,7 @@ class TestSerialDevices : public QObject {
     QTest::newRow("two pieces") << 2;
     QTest::newRow("byte at a time") << 100;
   }
+
   void torqueRepliesInFragments() {
     QFETCH(int, pieces);
     ScriptedPeer peer(';');
@@ -249,7 +123,7 @@ class TestSerialDevices : public QObject {
         chunks.push_back({reply.substr(at, size), at == 0 ? 0 : 1});
       return chunks;
     });
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.5);
@@ -272,7 +146,7 @@ class TestSerialDevices : public QObject {
       if (c == "IQ;") return std::vector<Chunk>{{"TC=-1.25;;IQ;-1.2497;"}};
       return std::nullopt;
     }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(-1.25);
@@ -285,7 +159,7 @@ class TestSerialDevices : public QObject {
   void torqueIsSentInTenthsOfMilliamps() {
     ScriptedPeer peer(';');
     peer.setHandler(goodDrive());
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.123456789);
@@ -302,7 +176,7 @@ class TestSerialDevices : public QObject {
       if (c == "TC=0.5;") return std::vector<Chunk>{{"TC=9;;"}};
       return std::nullopt;
     }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.5);
@@ -319,7 +193,7 @@ class TestSerialDevices : public QObject {
       if (c == "EC;") return std::vector<Chunk>{{"EC;21;"}};
       return std::nullopt;
     }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.5);
@@ -340,7 +214,7 @@ class TestSerialDevices : public QObject {
     }));
     DrivePortSettings settings = driveSettings(peer);
     settings.silenceTimeoutMs = 100;
-    ElmoDrive drive(settings);
+    ElmoDrive drive(settings, peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.5);
@@ -361,7 +235,7 @@ class TestSerialDevices : public QObject {
     }));
     DrivePortSettings settings = driveSettings(peer);
     settings.silenceTimeoutMs = 100;
-    ElmoDrive drive(settings);
+    ElmoDrive drive(settings, peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.sendTorque(0.5);
@@ -377,7 +251,7 @@ class TestSerialDevices : public QObject {
       if (c == "MF;") return std::vector<Chunk>{{"MF;8;"}};
       return std::nullopt;
     }));
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     const std::optional<std::string> latched = drive.latchedFault();
     QVERIFY(latched.has_value());
@@ -390,7 +264,7 @@ class TestSerialDevices : public QObject {
   void safeStopSendsZeroCurrentThenMotorOff() {
     ScriptedPeer peer(';');
     peer.setHandler(goodDrive());
-    ElmoDrive drive(driveSettings(peer));
+    ElmoDrive drive(driveSettings(peer), peer.port());
     QCOMPARE(drive.open(), std::string());
     QCOMPARE(drive.motorOn(), std::string());
     drive.safeStop();
@@ -398,19 +272,6 @@ class TestSerialDevices : public QObject {
     QVERIFY(log.size() >= 2);
     QCOMPARE(log[log.size() - 2], std::string("TC=0;"));
     QCOMPARE(log.back(), std::string("MO=0;"));
-  }
-
-  void emergencyStopWritesFromAnotherThread() {
-    ScriptedPeer peer(';');
-    peer.setHandler(goodDrive());
-    ElmoDrive drive(driveSettings(peer));
-    QCOMPARE(drive.open(), std::string());
-    const std::size_t before = peer.log().size();
-    std::thread([&drive] { drive.emergencyStop(); }).join();
-    QTRY_COMPARE_WITH_TIMEOUT(peer.log().size(), before + 2, 500);
-    QCOMPARE(peer.log()[before], std::string("TC=0;"));
-    QCOMPARE(peer.log()[before + 1], std::string("MO=0;"));
-    QCOMPARE(drive.resync(), std::string());  // the unexpected replies are drained
   }
 
   void encoderReadsFrames_data() {
@@ -424,6 +285,7 @@ class TestSerialDevices : public QObject {
     QTest::newRow("past half wraps negative") << 524289ULL << 3 << -180.0 + count;
     QTest::newRow("last count") << 1048575ULL << 1 << -count;
   }
+
   void encoderReadsFrames() {
     QFETCH(qulonglong, position);
     QFETCH(int, pieces);
@@ -437,7 +299,7 @@ class TestSerialDevices : public QObject {
         chunks.push_back({line.substr(at, size)});
       return chunks;
     });
-    E201Encoder encoder(encoderSettings(peer));
+    E201Encoder encoder(encoderSettings(peer), peer.port());
     QCOMPARE(encoder.open(), std::string());
     const EncoderPoll poll = encoder.poll();
     QVERIFY2(poll.ok(), poll.problem.c_str());
@@ -462,6 +324,7 @@ class TestSerialDevices : public QObject {
     QTest::newRow("silence") << QByteArray() << int(EncoderPoll::Result::kNoReply)
                              << QByteArray("no reply within 50 ms");
   }
+
   void encoderReportsBadFrames() {
     QFETCH(QByteArray, answer);
     QFETCH(int, result);
@@ -469,27 +332,11 @@ class TestSerialDevices : public QObject {
     ScriptedPeer peer(0);
     const std::string bytes = answer.toStdString();
     peer.setHandler([bytes](const std::string&) { return std::vector<Chunk>{{bytes}}; });
-    E201Encoder encoder(encoderSettings(peer));
+    E201Encoder encoder(encoderSettings(peer), peer.port());
     QCOMPARE(encoder.open(), std::string());
     const EncoderPoll poll = encoder.poll();
     QCOMPARE(int(poll.result), result);
     QVERIFY2(contains(poll.problem, problem.constData()), poll.problem.c_str());
-  }
-
-  void encoderDropsALateFrame() {
-    ScriptedPeer peer(0);
-    auto polls = std::make_shared<int>(0);
-    peer.setHandler([polls](const std::string&) -> std::vector<Chunk> {
-      const std::uint64_t position = ++*polls == 1 ? 1111 : 2222;
-      return {{E201Codec::buildLine(position, false, false, BissLayout{}), *polls == 1 ? 60 : 0}};
-    });
-    E201Encoder encoder(encoderSettings(peer, 20));
-    QCOMPARE(encoder.open(), std::string());
-    QCOMPARE(int(encoder.poll().result), int(EncoderPoll::Result::kNoReply));
-    std::this_thread::sleep_for(100ms);  // the late answer to poll 1 is in the buffer now
-    const EncoderPoll second = encoder.poll();
-    QVERIFY2(second.ok(), second.problem.c_str());
-    QCOMPARE(second.frame.position, std::uint64_t(2222));
   }
 
   void encoderUsesAConfiguredLayout() {
@@ -504,42 +351,16 @@ class TestSerialDevices : public QObject {
     peer.setHandler(frameAnswer(65536 * 3, layout));  // three quarters of a turn
     EncoderPortSettings settings = encoderSettings(peer);
     settings.layout = layout;
-    E201Encoder encoder(settings);
+    E201Encoder encoder(settings, peer.port());
     QCOMPARE(encoder.open(), std::string());
     const EncoderPoll poll = encoder.poll();
     QVERIFY2(poll.ok(), poll.problem.c_str());
     QCOMPARE(poll.angleDeg, -90.0);
     encoder.close();
-    E201Encoder defaultLayout(encoderSettings(peer));  // the 20-bit default rejects the frame
+    E201Encoder defaultLayout(encoderSettings(peer),
+                              peer.port());  // the 20-bit default rejects the frame
     QCOMPARE(defaultLayout.open(), std::string());
     QCOMPARE(int(defaultLayout.poll().result), int(EncoderPoll::Result::kBadFrame));
-  }
-
-  void watchdogStopsWhenNotFed() {
-    std::atomic<int> stops{0};
-    RigWatchdog watchdog(20ms, [&stops] { ++stops; });
-    watchdog.arm();
-    for (int i = 0; i < 10; ++i) {  // fed every 5 ms for 50 ms: no trip
-      watchdog.feed();
-      std::this_thread::sleep_for(5ms);
-    }
-    QCOMPARE(stops.load(), 0);
-    QTRY_VERIFY_WITH_TIMEOUT(watchdog.tripped(), 500);
-    QCOMPARE(stops.load(), 1);
-    QVERIFY(watchdog.silenceAtTripMs() > 20.0);
-    QVERIFY(!watchdog.armed());
-    std::this_thread::sleep_for(50ms);
-    QCOMPARE(stops.load(), 1);  // once per arm
-  }
-
-  void watchdogIsQuietWhileDisarmed() {
-    std::atomic<int> stops{0};
-    RigWatchdog watchdog(10ms, [&stops] { ++stops; });
-    watchdog.arm();
-    watchdog.disarm();
-    std::this_thread::sleep_for(50ms);
-    QCOMPARE(stops.load(), 0);
-    QVERIFY(!watchdog.tripped());
   }
 
   void settingsValidate_data() {
@@ -553,6 +374,7 @@ class TestSerialDevices : public QObject {
     QTest::newRow("layout") << "layout" << QByteArray("encoder bit layout");
     QTest::newRow("baud") << "baud" << QByteArray("the drive baud rate is 0 baud");
   }
+
   void settingsValidate() {
     QFETCH(QString, change);
     QFETCH(QByteArray, message);
