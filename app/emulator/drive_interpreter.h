@@ -1,8 +1,8 @@
 #pragma once
 // The emulated ELMO drive's state and the meaning of each SimplIQ command it understands
-// (design.md §6; the error codes and register bits are the ones devices/elmo_codec decodes).
-// It sees one command body at a time ("TC=0.5", no ';'); framing, echo and the wire faults are
-// DriveResponder's.
+// (docs/architecture.md, The real rig; the error codes and register bits are the ones
+// devices/codecs/elmo_codec decodes). It sees one command body at a time ("TC=0.5", no ';');
+// framing, echo and the wire faults are DriveResponder's.
 #include <cstdint>
 #include <string>
 #include <string_view>
