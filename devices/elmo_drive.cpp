@@ -1,14 +1,9 @@
 #include "elmo_drive.h"
 
-#include "serial_port_open.h"
+#include "serial_byte_port.h"
 
-#include <poll.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <utility>
 
 namespace ps {
@@ -39,11 +34,14 @@ double torqueValue(const std::string& command) {
 }  // namespace
 
 ElmoDrive::ElmoDrive(DrivePortSettings settings)
-    : m_settings(std::move(settings)), m_lastTorqueReplyMs(std::nan("")) {}
+    : ElmoDrive(std::move(settings), std::make_unique<SerialBytePort>()) {}
+
+ElmoDrive::ElmoDrive(DrivePortSettings settings, std::unique_ptr<BytePort> port)
+    : m_settings(std::move(settings)), m_port(std::move(port)), m_lastTorqueReplyMs(std::nan("")) {}
 
 ElmoDrive::~ElmoDrive() { close(); }
 
-bool ElmoDrive::isOpen() const { return m_port && m_port->isOpen(); }
+bool ElmoDrive::isOpen() const { return m_port->isOpen(); }
 
 std::string ElmoDrive::onPath(const std::string& what) const {
   return what + " on " + m_settings.path;
@@ -55,90 +53,11 @@ void ElmoDrive::setFault(FaultKind kind, const std::string& what) {
   m_faultKind = kind;
 }
 
-std::string ElmoDrive::open() {
-  close();
-  OpenedPort opened = openSerialPort8N1("drive", m_settings.path, m_settings.baudRate);
-  if (!opened.port) return opened.error;
-  m_port = std::move(opened.port);
-  {
-    const std::lock_guard lock(m_writeMutex);
-    m_fd = static_cast<int>(m_port->handle());
-  }
-  // Echo on whatever the drive's stored setting: with EO=0 it answers ";", with EO=1 "EO=1;;";
-  // either way the answer is drained and from here on every reply is echoed.
-  if (std::string why = writeRaw("EO=1;"); !why.empty()) {
-    close();
-    return onPath(why);
-  }
-  drainQuiet(20, m_settings.setupTimeoutMs);
-  m_parser.reset();
-  m_parser.setEchoEnabled(true);
-
-  std::string why;
-  auto version = transact(ElmoCodec::kQueryVersion, m_settings.setupTimeoutMs, &why);
-  if (version && version->status == ElmoReplyStatus::kEchoMismatch) {
-    // The answer to EO=1 came after the quiet window (the host stalled): it is what VR's echo
-    // tripped over, and the rest of those bytes may have latched a fault as unsolicited data.
-    // Drop all of it and ask once more.
-    discardInFlight(50, m_settings.setupTimeoutMs);
-    version = transact(ElmoCodec::kQueryVersion, m_settings.setupTimeoutMs, &why);
-  }
-  if (!version || !version->ok()) {
-    const std::string text = version ? version->message : why;
-    close();
-    return onPath("drive: identification failed (" + text + "); is this the drive's port?");
-  }
-  m_version = version->value;
-  for (const char* command : {"MO=0;", "UM=1;"}) {  // motor off, torque mode (motor on: enable)
-    const auto reply = transact(command, m_settings.setupTimeoutMs, &why);
-    const std::string error = !reply ? why : ElmoCodec::decodeAssignment(*reply);
-    if (!error.empty()) {
-      close();
-      return onPath("drive: start-up failed at " + std::string(command) + " (" + error + ")");
-    }
-  }
-  return {};
-}
-
-void ElmoDrive::close() {
-  {
-    const std::lock_guard lock(m_writeMutex);
-    m_fd = -1;
-  }
-  if (m_port) m_port->close();
-  m_port.reset();
-  m_parser.reset();
-  m_sent.clear();
-  m_transactReply.reset();
-  m_transactCommand.clear();
-  m_failed.reset();
-  m_fault.clear();
-  m_faultKind = FaultKind::kNone;
-  m_currentA.reset();
-  m_lastTorqueA = 0.0;
-}
-
 std::string ElmoDrive::writeRaw(std::string_view bytes) {
   const std::lock_guard lock(m_writeMutex);
-  if (m_fd < 0) return "drive: the port is not open";
-  const Clock::time_point deadline = Clock::now() + Ms(kWriteTimeoutMs);
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(m_fd, bytes.data(), bytes.size());
-    if (n > 0) {
-      bytes.remove_prefix(static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      const int waitMs = remainingMs(deadline);
-      if (waitMs == 0)
-        return "drive: output blocked for " + std::to_string(kWriteTimeoutMs) + " ms";
-      pollfd pfd{m_fd, POLLOUT, 0};
-      (void)::poll(&pfd, 1, waitMs);
-      continue;
-    }
-    return std::string("drive: cannot write: ") + std::strerror(errno);
-  }
+  if (!m_writable) return "drive: the port is not open";
+  if (std::string why = m_port->write(bytes, kWriteTimeoutMs); !why.empty())
+    return "drive: cannot write: " + why;
   return {};
 }
 
@@ -163,12 +82,10 @@ void ElmoDrive::emergencyStop() {
 
 void ElmoDrive::readAvailable() {
   if (!isOpen()) return;
-  // Without an event loop nothing moves the kernel's bytes into QSerialPort: poll once.
-  if (m_port->bytesAvailable() == 0) (void)m_port->waitForReadyRead(0);
-  const QByteArray data = m_port->readAll();
-  if (data.isEmpty()) return;
+  (void)m_port->waitForReadyRead(0);  // without an event loop, this is what brings bytes in
+  const std::string bytes = m_port->readAll();
+  if (bytes.empty()) return;
   const Clock::time_point now = Clock::now();
-  const std::string_view bytes(data.constData(), static_cast<std::size_t>(data.size()));
   m_recent.append(bytes);
   if (m_recent.size() > kRecentBytes) m_recent.erase(0, m_recent.size() - kRecentBytes);
   for (const ElmoReply& reply : m_parser.feed(bytes)) dispatch(reply, now);
@@ -181,11 +98,8 @@ bool ElmoDrive::pump(Clock::time_point deadline, const std::function<bool()>& do
       setFault(FaultKind::kLink, "drive: the port closed");
       return false;
     }
-    if (const auto error = m_port->error(); error == QSerialPort::TimeoutError) {
-      m_port->clearError();
-    } else if (error != QSerialPort::NoError) {
-      setFault(FaultKind::kLink, "drive: the port failed, hung up or unplugged (" +
-                                     m_port->errorString().toStdString() + ")");
+    if (const std::string failure = m_port->failure(); !failure.empty()) {
+      setFault(FaultKind::kLink, "drive: the port failed, hung up or unplugged (" + failure + ")");
       return false;
     }
     if (done()) return true;
@@ -272,97 +186,7 @@ void ElmoDrive::drainQuiet(int quietMs, int maxMs) {
   const Clock::time_point deadline = Clock::now() + Ms(maxMs);
   (void)m_port->readAll();
   while (remainingMs(deadline) > 0 && m_port->waitForReadyRead(quietMs)) (void)m_port->readAll();
-  m_port->clearError();
-}
-
-std::string ElmoDrive::motorOn() {
-  std::string why;
-  std::string error;
-  for (const std::string_view command : {"MO=1;", "TC=0;"}) {
-    const auto reply = transact(command, m_settings.setupTimeoutMs, &why);
-    if (!reply) {
-      error = why;
-    } else if (reply->status == ElmoReplyStatus::kFailed) {
-      const auto ec = transact(ElmoCodec::kQueryErrorCode, m_settings.setupTimeoutMs, &why);
-      const auto code = ec ? ElmoCodec::decodeErrorCode(*ec) : ElmoDecoded<ElmoErrorCode>{};
-      error = ec && code.ok() ? ElmoCodec::failureText(*reply, code.value.code) : reply->message;
-    } else {
-      error = ElmoCodec::decodeAssignment(*reply);
-    }
-    if (!error.empty()) break;
-  }
-  if (error.empty()) {
-    const auto sr = transact(ElmoCodec::kQueryStatus, m_settings.setupTimeoutMs, &why);
-    const auto status =
-        sr ? ElmoCodec::decodeStatusRegister(*sr) : ElmoDecoded<ElmoStatusRegister>{};
-    if (!sr) {
-      error = why;
-    } else if (!status.ok()) {
-      error = status.error;
-    } else if (status.value.faultLatched || !status.value.motorOn) {
-      error = "motor still off after MO=1; (status register " + sr->value + ")";
-    }
-  }
-  if (error.empty()) {
-    m_lastTorqueA = 0.0;
-    m_currentA.reset();
-    m_monitorTurn = 0;
-    return {};
-  }
-  const std::optional<std::string> latched = latchedFault();
-  safeStop();
-  return onPath("drive: cannot switch the motor on: " +
-                (latched ? "fault latched: " + *latched : error));
-}
-
-void ElmoDrive::safeStop() {
-  if (!isOpen()) return;
-  m_parser.reset();  // whatever was in flight: stopping matters more than its replies
-  m_sent.clear();
-  for (const std::string& command : ElmoCodec::safeStopSequence()) {
-    if (!send(command).empty()) break;
-  }
-  (void)pump(Clock::now() + Ms(m_settings.faultQueryTimeoutMs), [this] { return m_sent.empty(); });
-  m_failed.reset();  // TC=0 on a motor already off is refused (EC 58): expected here
-  if (!m_sent.empty()) {
-    m_parser.reset();
-    m_sent.clear();
-  }
-  m_lastTorqueA = 0.0;
-}
-
-std::optional<std::string> ElmoDrive::latchedFault() {
-  std::string why;
-  const auto sr = transact(ElmoCodec::kQueryStatus, m_settings.faultQueryTimeoutMs, &why);
-  if (!sr) return std::nullopt;
-  const auto status = ElmoCodec::decodeStatusRegister(*sr);
-  if (!status.ok() || !status.value.faultLatched) return std::nullopt;
-  const auto mf = transact(ElmoCodec::kQueryFault, m_settings.faultQueryTimeoutMs, &why);
-  if (!mf) return "reason unknown (MF unanswered)";
-  const auto fault = ElmoCodec::decodeMotorFault(*mf);
-  return fault.ok() ? fault.value.text : "reason unknown (" + fault.error + ")";
-}
-
-void ElmoDrive::discardInFlight(int quietMs, int maxMs) {
-  drainQuiet(quietMs, maxMs);
-  m_parser.reset();
-  m_sent.clear();
-  m_failed.reset();
-  m_fault.clear();
-  m_faultKind = FaultKind::kNone;
-}
-
-std::string ElmoDrive::resync() {
-  if (!isOpen()) return "drive: the port " + m_settings.path + " is not open";
-  discardInFlight(10, 100);
-  std::string why;
-  const auto sr = transact(ElmoCodec::kQueryStatus, m_settings.setupTimeoutMs, &why);
-  if (!sr) return onPath("drive: still not answering (" + why + ")");
-  if (const auto status = ElmoCodec::decodeStatusRegister(*sr); !status.ok())
-    return onPath("drive: still not answering properly (" + status.error + ")");
-  m_fault.clear();  // what the drain missed and the SR exchange tripped over
-  m_faultKind = FaultKind::kNone;
-  return {};
+  m_port->clearFailure();
 }
 
 void ElmoDrive::sendTorque(double currentA) {
