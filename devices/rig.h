@@ -1,19 +1,13 @@
 #pragma once
-// The one interface every rig implements (design.md §2, §6): the simulated rig and the serial
-// rig look the same to the control loop. A rig is used from one thread, the loop's.
+// The one interface every rig implements (docs/architecture.md, "Layers"): the simulated rig and
+// the serial rig look the same to the control loop. A rig is used from one thread, the loop's.
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace ps {
+#include "experiment/rig_reading.h"
 
-struct RigReading {
-  double thetaMeasDeg = 0.0;   // output-shaft angle as measured (encoder)
-  double omegaMeasDegS = 0.0;  // finite-difference velocity of the measured angle
-  // Ground truth where the rig knows it (the simulation); NaN on hardware.
-  double thetaTrueDeg = 0.0;
-  double driveCurrentA = 0.0;  // the current the drive reports (sim: the last command, saturated)
-};
+namespace ps {
 
 // One device of a rig as a status panel shows it (the serial rig's drive and encoder).
 struct RigDeviceStatus {
