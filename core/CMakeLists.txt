@@ -15,6 +15,9 @@ add_library(positioner_core STATIC
   control/reset_pid.h control/reset_pid.cpp
   experiment/metrics.h experiment/metrics.cpp
   experiment/scenario.h experiment/scenario.cpp
+  experiment/live_commands.h
+  experiment/live_loop.h experiment/live_loop.cpp experiment/live_loop_commands.cpp
+  experiment/rig_reading.h
   experiment/runner.h experiment/runner.cpp
   experiment/paper_scenarios.h experiment/paper_scenarios.cpp
   experiment/rates.h experiment/rates.cpp

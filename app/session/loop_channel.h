@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
-#include <optional>
+#include <variant>
 #include <vector>
 
 #include "sample_ring.h"
@@ -17,31 +17,24 @@
 
 namespace ps {
 
-struct LoopCommand {
-  enum class Kind {
-    kEnable,
-    kDisable,
-    kMoveTo,
-    kMoveBy,
-    kStepJog,
-    kJog,
-    kHold,
-    kResetEmergencyStop,
-    kSetController,
-    kSetSettings,
-    kClearFault,
-    kStartSweep,
-    kCancelSweep,
-  };
-  Kind kind = Kind::kHold;
-  double value = 0.0;                  // setpoint or delta (deg), jog velocity (deg/s)
-  int counts = 0;                      // step jog
-  std::uint64_t emergencyStopSeq = 0;  // reset: the e-stops issued before it
-  std::optional<ControllerSpec> controller;
-  GainsApply apply = GainsApply::kNextMove;
-  std::optional<SessionSettings> settings;
-  std::optional<SweepPlan> sweepPlan;  // kStartSweep
+// The commands the loop thread handles itself (the rig's and the session's) …
+namespace worker {
+struct Enable {};
+struct Disable {};
+struct ResetEmergencyStop {
+  std::uint64_t emergencyStopSeq = 0;  // the e-stops issued before it
 };
+struct ClearFault {};
+struct SetSettings {
+  SessionSettings settings;
+};
+}  // namespace worker
+
+// … and those it hands on to the live loop (core/experiment/live_commands.h).
+using LoopCommand =
+    std::variant<worker::Enable, worker::Disable, worker::ResetEmergencyStop, worker::ClearFault,
+                 worker::SetSettings, live::MoveTo, live::MoveBy, live::StepJog, live::Jog,
+                 live::Hold, live::SetController, live::StartSweep, live::CancelSweep>;
 
 // 2^16 samples ≈ 4.7 MB: 655 s of real-time samples, 65 s at ×10.
 inline constexpr std::size_t kSampleRingCapacity = std::size_t{1} << 16;

@@ -1,20 +1,19 @@
 #pragma once
-// The control loop (design.md §2): lives on the loop thread, owns the rig, paces the periods by
-// steady_clock deadlines and talks to the GUI only through the LoopChannel and queued signals.
+// The control loop's host (docs/architecture.md, "The loop"): lives on the loop thread, owns the
+// rig, paces the periods by steady_clock deadlines, records runs and the live log, publishes the
+// status and talks to the GUI only through the LoopChannel and queued signals. The motion itself
+// is the live loop's (core/experiment/live_loop.h).
 #include <QObject>
 #include <QString>
 #include <chrono>
 #include <functional>
 #include <memory>
-#include <optional>
 
+#include "experiment/live_loop.h"
 #include "live_log.h"
 #include "loop_channel.h"
 #include "loop_timing.h"
-#include "model/encoder.h"
-#include "model/shaft_count.h"
 #include "run_recorder.h"
-#include "sweep_driver.h"
 
 namespace ps {
 
@@ -38,92 +37,70 @@ class LoopWorker : public QObject {
   void message(const QString& level, const QString& text);
 
  private:
-  enum class PendingHold { kNone, kHold, kHoldAndReset };
-  struct PendingMove {
-    double setpointDeg = 0.0;
-    std::optional<double> phi0A;  // nullopt: the controller's φ(0) of (8b)
-  };
-
-  // loop_worker.cpp: the period and its pacing.
+  // loop_worker.cpp: pacing, the period, the rig's state, the e-stop, the status.
   [[nodiscard]] bool startRig();
   void stopRig();
   void period();
-  void afterReading(const RigReading& reading);
-  void rampJog();
-  void beginRun(const RigReading& reading, const PendingMove& move);
-  void finishRun(const QString& reason);
   void record(const Sample& sample, double driveCurrentA, int jumps);
   bool checkEmergencyStop();
+  void engageEmergencyStop();
   void scheduleFor(Pacing pacing);
   [[nodiscard]] std::chrono::steady_clock::duration busyWaitFor(
       std::chrono::steady_clock::duration periodWall) const;
-  void flushLiveLogNow();
-  void engageEmergencyStop();
   void watchRigState();
   void publishStatus(bool wait = false);
+  [[nodiscard]] bool motorOn() const;  // as of the last look at the rig's state
+
+  // loop_worker_commands.cpp: the channel's commands, applied at the start of a period; the
+  // motion commands go on to the live loop.
+  void applyCommands();
+  void apply(const worker::Enable& command);
+  void apply(const worker::Disable& command);
+  void apply(const worker::ResetEmergencyStop& command);
+  void apply(const worker::ClearFault& command);
+  void apply(const worker::SetSettings& command);
+  void toLoop(const LiveCommand& command);
+  void halt(const QString& reason, bool emergency = false);  // the run and a sweep end
+  [[nodiscard]] CommandContext commandContext() const;
+
+  // loop_worker_events.cpp: what the loop reports, as recording, logging and signals.
+  void handle(std::vector<LiveEvent> events);
+  void handle(const live::Refused& event);
+  void handle(const live::MoveStarted& event);
+  void handle(const live::RunEnds& event);
+  void handle(const live::ControllerQueued& event);
+  void handle(const live::ControllerSwitched& event);
+  void handle(const live::JogStoppedAtLimit& event);
+  void handle(const live::SweepStarted& event);
+  void handle(live::SweepEnded& event);  // its points move on
+  void finishRun(const QString& reason);
+  void flushLiveLogNow();
   void openLiveLog();
   [[nodiscard]] Scenario activeScenario() const;
-  [[nodiscard]] bool motorOn() const;
-
-  // loop_worker_commands.cpp: what the GUI asked for, applied at the start of a period.
-  void applyCommands();
-  void apply(LoopCommand& command);
-  void applyEnable();
-  void applyDisable();
-  void applyMove(double targetDeg, const QString& what);
-  void applyJog(double velocityDegS);
-  void applyHold();
-  void applyResetEmergencyStop(std::uint64_t seq);
-  void applyController(const ControllerSpec& spec, GainsApply apply);
-  void applySettings(const SessionSettings& settings);
-  void clearPendingMotion();
-  [[nodiscard]] double baseSetpointDeg() const;
   // Whether the live log's header would read the same with either controller.
   [[nodiscard]] bool sameLogHeader(const ControllerSpec& a, const ControllerSpec& b) const;
-  [[nodiscard]] bool refuseUnlessMotorOn(const QString& what);
   void say(const char* level, const QString& text);
-
-  // loop_worker_sweep.cpp: the velocity sweep (sweep_driver.h).
-  void applyStartSweep(const SweepPlan& plan);
-  void applyCancelSweep();
-  [[nodiscard]] double stepSweep(const RigReading& reading, Sample& sample);
-  void endSweep(const QString& reason);  // no-op when no sweep is active
 
   std::shared_ptr<LoopChannel> m_channel;
   std::function<std::unique_ptr<Rig>()> m_makeRig;
   std::unique_ptr<Rig> m_rig;
-  SessionSettings m_settings;  // limits, pacing, run duration; its scenario is the rig's
-  ControllerSpec m_activeSpec;
-  double m_compensationA = 0.0;               // active: part of the drive current
-  std::optional<ControllerSpec> m_nextSpec;   // kNextMove
-  std::optional<double> m_nextCompensationA;  // from setSettings, at the next move
-  std::unique_ptr<Controller> m_controller;
-
-  double m_setpointDeg = 0.0;
-  double m_jogVelocityDegS = 0.0;
-  PendingHold m_pendingHold = PendingHold::kNone;
-  std::optional<PendingMove> m_pendingMove;
-  bool m_pendingBumpless = false;
-  ControlOutput m_lastOutput;
-  RigReading m_lastReading;
-  ShaftCountEstimator m_shaftCount;  // where the shaft stands: holds and the status readout
+  SessionSettings m_settings;  // pacing, run duration, busy-wait; its scenario is the rig's
+  LiveLoop m_loop;             // the motion: holds, moves, jogs, controllers, the sweep
+  QString m_haltReason;        // why the loop was halted: a sweep it ends ends for this
 
   bool m_latched = false;
   std::uint64_t m_handledEmergencyStops = 0;
   RigState m_rigState = RigState::kDisconnected;
   QString m_faultText;
 
-  std::int64_t m_step = 0;  // loop periods since start; loop time = m_step·T_s
   RunRecorder m_run;
   LiveLog m_liveLog;
   QString m_liveLogBase;
   int m_liveLogSegment = 0;
-  bool m_liveLogRotate = false;
   LoopTiming m_timing;
   bool m_realTime = false;             // the thread runs SCHED_FIFO (paced modes only)
   bool m_realTimeRefused = false;      // asked once, refused: not asked again
   std::deque<LoopCommand> m_commands;  // swapped with the channel's queue every period
-  SweepDriver m_sweep;
 };
 
 }  // namespace ps

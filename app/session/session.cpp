@@ -174,15 +174,6 @@ void Session::shutdown() {
   d->channel->stopRequested.store(false, std::memory_order_release);
 }
 
-namespace {
-LoopCommand command(LoopCommand::Kind kind, double value = 0.0) {
-  LoopCommand c;
-  c.kind = kind;
-  c.value = value;
-  return c;
-}
-}  // namespace
-
 void Session::applyTogether(const std::function<void()>& commands) {
   ++d->batchDepth;
   commands();
@@ -198,10 +189,10 @@ void Session::enable() {
                  QStringLiteral("enable refused: the emergency stop is latched; reset it first"));
     return;
   }
-  d->send(this, command(LoopCommand::Kind::kEnable));
+  d->send(this, worker::Enable{});
 }
 
-void Session::disable() { d->send(this, command(LoopCommand::Kind::kDisable)); }
+void Session::disable() { d->send(this, worker::Disable{}); }
 
 void Session::moveTo(double setpointDeg) {
   const SoftLimits& limits = d->settings.limits;
@@ -213,7 +204,7 @@ void Session::moveTo(double setpointDeg) {
                      .arg(limits.maxDeg, 0, 'g', 10));
     return;
   }
-  d->send(this, command(LoopCommand::Kind::kMoveTo, setpointDeg));
+  d->send(this, live::MoveTo{setpointDeg});
 }
 
 void Session::moveBy(double deltaDeg) {
@@ -221,7 +212,7 @@ void Session::moveBy(double deltaDeg) {
     emit message(QStringLiteral("error"), QStringLiteral("move refused: not a number"));
     return;
   }
-  d->send(this, command(LoopCommand::Kind::kMoveBy, deltaDeg));
+  d->send(this, live::MoveBy{deltaDeg});
 }
 
 void Session::stepJog(int counts) {
@@ -229,9 +220,7 @@ void Session::stepJog(int counts) {
     emit message(QStringLiteral("error"), QStringLiteral("step jog refused: zero counts"));
     return;
   }
-  LoopCommand c = command(LoopCommand::Kind::kStepJog);
-  c.counts = counts;
-  d->send(this, std::move(c));
+  d->send(this, live::StepJog{counts});
 }
 
 void Session::jog(double velocityDegS) {
@@ -239,10 +228,10 @@ void Session::jog(double velocityDegS) {
     emit message(QStringLiteral("error"), QStringLiteral("jog refused: not a number"));
     return;
   }
-  d->send(this, command(LoopCommand::Kind::kJog, velocityDegS));
+  d->send(this, live::Jog{velocityDegS});
 }
 
-void Session::holdPosition() { d->send(this, command(LoopCommand::Kind::kHold)); }
+void Session::holdPosition() { d->send(this, live::Hold{}); }
 
 void Session::emergencyStop() {
   // Not queued: the request wakes a loop that sleeps towards its next deadline, and the loop
@@ -253,9 +242,8 @@ void Session::emergencyStop() {
 }
 
 void Session::resetEmergencyStop() {
-  LoopCommand c = command(LoopCommand::Kind::kResetEmergencyStop);
-  c.emergencyStopSeq = d->channel->emergencyStopRequests.load(std::memory_order_acquire);
-  if (d->send(this, std::move(c))) d->emergencyStopLatched = false;
+  const std::uint64_t seq = d->channel->emergencyStopRequests.load(std::memory_order_acquire);
+  if (d->send(this, worker::ResetEmergencyStop{seq})) d->emergencyStopLatched = false;
 }
 
 void Session::setController(const ControllerSpec& controller, GainsApply apply) {
@@ -264,10 +252,8 @@ void Session::setController(const ControllerSpec& controller, GainsApply apply) 
                  QStringLiteral("controller refused: ") + QString::fromStdString(why));
     return;
   }
-  LoopCommand c = command(LoopCommand::Kind::kSetController);
-  c.controller = controller;
-  c.apply = apply;
-  if (d->send(this, std::move(c))) d->settings.scenario.controller = controller;
+  if (d->send(this, live::SetController{controller, apply}))
+    d->settings.scenario.controller = controller;
 }
 
 void Session::setSettings(const SessionSettings& settings) {
@@ -288,12 +274,10 @@ void Session::setSettings(const SessionSettings& settings) {
     applied.scenario.payloadNm = rig.payloadNm;
     applied.scenario.seed = rig.seed;
   }
-  LoopCommand c = command(LoopCommand::Kind::kSetSettings);
-  c.settings = applied;
-  if (d->send(this, std::move(c))) d->settings = applied;
+  if (d->send(this, worker::SetSettings{applied})) d->settings = applied;
 }
 
-void Session::clearFault() { d->send(this, command(LoopCommand::Kind::kClearFault)); }
+void Session::clearFault() { d->send(this, worker::ClearFault{}); }
 
 void Session::startSweep(const SweepPlan& plan) {
   if (const std::string why = plan.validate(); !why.empty()) {
@@ -301,12 +285,10 @@ void Session::startSweep(const SweepPlan& plan) {
                  QStringLiteral("sweep refused: ") + QString::fromStdString(why));
     return;
   }
-  LoopCommand c = command(LoopCommand::Kind::kStartSweep);
-  c.sweepPlan = plan;
-  d->send(this, std::move(c));
+  d->send(this, live::StartSweep{plan});
 }
 
-void Session::cancelSweep() { d->send(this, command(LoopCommand::Kind::kCancelSweep)); }
+void Session::cancelSweep() { d->send(this, live::CancelSweep{}); }
 
 const SessionSettings& Session::settings() const { return d->settings; }
 

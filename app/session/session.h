@@ -1,9 +1,9 @@
 #pragma once
-// The live session (design.md §2): the control loop on a worker thread over a Rig, paced at
-// T_s by steady_clock deadlines. Every public function is called from the GUI thread, returns at
-// once and never waits on the loop: commands go through a mutex-guarded queue held only for a
-// push or a pop, the emergency stop through an atomic the loop reads every period, samples come
-// back through a single-producer ring the GUI drains on its own timer.
+// The live session (docs/architecture.md, "Threading and timing"): the control loop on a worker
+// thread over a Rig, paced at T_s by steady_clock deadlines. Every public function is called from
+// the GUI thread, returns at once and never waits on the loop: commands go through a mutex-guarded
+// queue held only for a push or a pop, the emergency stop through an atomic the loop reads every
+// period, samples come back through a single-producer ring the GUI drains on its own timer.
 #include <QDateTime>
 #include <QObject>
 #include <QString>
@@ -12,22 +12,14 @@
 #include <optional>
 #include <vector>
 
+#include "experiment/live_loop.h"
 #include "experiment/runner.h"
 #include "rig.h"
-#include "sweep_driver.h"
+#include "sweep_outcome.h"
 
 namespace ps {
 
 enum class Pacing { kRealTime, kTimes10, kAsFastAsPossible };
-enum class GainsApply { kBumpless, kNextMove };  // now without a step in u, or at the next move
-
-struct SoftLimits {
-  double minDeg = -10.0;
-  double maxDeg = 10.0;
-  [[nodiscard]] bool contains(double thetaDeg) const {
-    return thetaDeg >= minDeg && thetaDeg <= maxDeg;
-  }
-};
 
 // A move records for at most an hour: the active run's log then holds at most 360 000 samples
 // (≈32 MB with what its metrics need).

@@ -1,16 +1,10 @@
 #include "experiment/runner.h"
 
 #include <algorithm>
-#include <cmath>
 #include <mutex>
 #include <thread>
 
 namespace ps {
-
-double driveCurrentA(double controllerCurrentA, double compensationA, double thetaMeasDeg) {
-  const double compensation = compensationA * std::cos(thetaMeasDeg * kPi / 180.0);
-  return saturate(controllerCurrentA + compensation, kCurrentLimitA);
-}
 
 PlantState initialPlantState(const Scenario& s) {
   PlantState state;
@@ -21,33 +15,19 @@ PlantState initialPlantState(const Scenario& s) {
 }
 
 ClosedLoop::ClosedLoop(const Scenario& scenario)
-    : m_scenario(scenario),
-      m_axis(scenario.plant, scenario.encoder, initialPlantState(scenario), scenario.seed),
-      m_controller(makeController(scenario.controller)) {
-  ControlInput first{Encoder::quantizeDeg(scenario.theta0Deg), scenario.omega0DegS,
-                     scenario.setpointDeg};
-  m_controller->reset(first, scenario.phi0A);
-}
+    : m_axis(scenario.plant, scenario.encoder, initialPlantState(scenario), scenario.seed),
+      m_loop(LiveLoop::startedOn(scenario)) {}
 
 Sample ClosedLoop::step() {
-  const double t = timeS();
+  const double thetaTrueDeg = m_axis.plant().state().thetaDeg;
   const AxisMeasurement meas = m_axis.measure();
-  const ControlInput in{meas.thetaMeasDeg, meas.omegaMeasDegS, m_scenario.setpointDeg};
-  const ControlOutput out = m_controller->step(in);
-  m_lastDriveCurrentA = driveCurrentA(out.currentA, m_scenario.compensationA, meas.thetaMeasDeg);
-  m_lastJumps = out.jumps;
-  const Sample sample{t,
-                      m_axis.plant().state().thetaDeg,
-                      meas.thetaMeasDeg,
-                      meas.omegaMeasDegS,
-                      in.setpointDeg,
-                      out.phiA,
-                      out.sigmaAPerS,
-                      out.currentA,
-                      out.mode};
+  const RigReading reading{meas.thetaMeasDeg, meas.omegaMeasDegS, thetaTrueDeg,
+                           m_lastDriveCurrentA};
+  const LivePeriod period = m_loop.period(reading, true);
+  m_lastDriveCurrentA = period.driveCurrentA;
+  m_lastJumps = period.jumps;
   m_axis.applyCurrent(m_lastDriveCurrentA);
-  ++m_step;
-  return sample;
+  return period.sample;
 }
 
 RunResult runScenario(const Scenario& scenario, const RunOptions& options) {

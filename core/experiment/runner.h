@@ -3,9 +3,9 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <vector>
 
+#include "experiment/live_loop.h"
 #include "experiment/metrics.h"
 #include "experiment/sample.h"
 #include "experiment/scenario.h"
@@ -18,29 +18,23 @@ struct RunResult {
   std::vector<Sample> log;  // empty when not kept
 };
 
-// The drive current for a controller output u: u + compensation·cos θ_meas, saturated at i_max.
-// ClosedLoop::step and the live session both command exactly this.
-[[nodiscard]] double driveCurrentA(double controllerCurrentA, double compensationA,
-                                   double thetaMeasDeg);
 // The plant state a scenario starts from: θ0 and ω0, stuck when ω0 is 0.
 [[nodiscard]] PlantState initialPlantState(const Scenario& scenario);
 
-// The closed loop of one scenario, one period per step(): used by the batch runner and by
-// anything that paces the loop itself.
+// The closed loop of one scenario over the simulated axis, one period per step(): the live loop
+// started on the scenario (LiveLoop::startedOn), so batch and live share one period.
 class ClosedLoop {
  public:
   explicit ClosedLoop(const Scenario& scenario);  // the scenario must validate
   Sample step();
-  [[nodiscard]] double timeS() const { return static_cast<double>(m_step) * kSampleTimeS; }
+  [[nodiscard]] double timeS() const { return m_loop.timeS(); }
   [[nodiscard]] const SimulatedAxis& axis() const { return m_axis; }
   [[nodiscard]] double lastDriveCurrentA() const { return m_lastDriveCurrentA; }
   [[nodiscard]] int lastJumps() const { return m_lastJumps; }
 
  private:
-  Scenario m_scenario;
   SimulatedAxis m_axis;
-  std::unique_ptr<Controller> m_controller;
-  std::int64_t m_step = 0;
+  LiveLoop m_loop;
   double m_lastDriveCurrentA = 0.0;
   int m_lastJumps = 0;
 };
