@@ -14,7 +14,7 @@
 #include <memory>
 #include <vector>
 
-#include "experiment/runner.h"
+#include "experiment/sample.h"
 
 class QCustomPlot;
 class QCPGraph;

@@ -9,6 +9,7 @@
 
 #include "live_plot.h"
 #include "trace_buffer.h"
+#include "units.h"
 
 namespace ps {
 

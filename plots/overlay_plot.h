@@ -5,7 +5,7 @@
 #include <QString>
 #include <vector>
 
-#include "experiment/runner.h"
+#include "experiment/sample.h"
 
 class QCustomPlot;
 

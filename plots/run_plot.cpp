@@ -3,6 +3,7 @@
 #include <qcustomplot.h>
 
 #include "plot_style.h"
+#include "units.h"
 
 namespace ps {
 

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "experiment/runner.h"
+#include "experiment/sample.h"
 
 namespace ps {
 

@@ -12,6 +12,7 @@
 #include <ctime>
 
 #include "bench_stats.h"
+#include "experiment/runner.h"
 #include "live_plot.h"
 #include "overlay_plot.h"
 #include "plot_export.h"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "experiment/runner.h"
+#include "experiment/sample.h"
 
 namespace ps::bench {
 
