@@ -84,6 +84,7 @@ enum class Refusal {
 
 enum class RunEndReason { kSupersededByJog, kStop };
 
+// kHalted: by a Halt, whose cause (e-stop, fault, disable, …) only the host knows.
 enum class SweepEndReason { kCompleted, kCancelled, kStop, kSoftLimit, kHalted };
 
 namespace live {

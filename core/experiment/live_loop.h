@@ -52,6 +52,7 @@ class LiveLoop {
 
   // Where the shaft is before the first period (the setpoint until a hold or a move).
   void startAt(const RigReading& reading);
+  // Applies one command now; what it caused, refusals included, comes back as events.
   [[nodiscard]] std::vector<LiveEvent> apply(const LiveCommand& command,
                                              const CommandContext& context);
   // One period on this reading; `motorOn`: the rig enabled and no e-stop latched.
