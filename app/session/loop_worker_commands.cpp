@@ -71,7 +71,6 @@ void LoopWorker::apply(const worker::ClearFault&) {
 // Limits and pacing now; run duration, compensation and controller at the next move.
 void LoopWorker::apply(const worker::SetSettings& command) {
   const SessionSettings& settings = command.settings;
-  m_settings.limits = settings.limits;
   m_settings.pacing = settings.pacing;
   m_settings.runDurationS = settings.runDurationS;
   // The controller of the settings is the one for the next move (the GUI's setController with
