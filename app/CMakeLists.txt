@@ -15,7 +15,7 @@ if(docs_sources AND TARGET positioner_plots)
   target_link_libraries(positioner-docs PRIVATE positioner_plots positioner_devices positioner_warnings)
 endif()
 
-# The live session: the control loop on its worker thread over a Rig (design.md §2).
+# The live session: the control loop on its worker thread over a Rig (docs/architecture.md, "Threading and timing").
 file(GLOB session_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp)
 if(session_sources)
   add_library(positioner_session STATIC ${session_sources} session/session.h)
@@ -35,7 +35,7 @@ if(studio_sources AND TARGET positioner_session AND TARGET positioner_plots)
   target_link_libraries(positioner-studio PRIVATE positioner_studio_lib positioner_warnings)
 endif()
 
-# The device emulator: the ELMO drive and the E201 encoder on two pseudo-terminals (design.md §6).
+# The device emulator: the ELMO drive and the E201 encoder on two pseudo-terminals (docs/architecture.md, "The real rig").
 file(GLOB emulator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/*.cpp)
 if(emulator_sources)
   qt_add_executable(positioner-emulator ${emulator_sources})

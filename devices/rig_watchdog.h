@@ -1,7 +1,7 @@
 #pragma once
-// Stops the motor when the control loop itself stalls (design.md §6, issue 4). The loop feeds
-// the watchdog each period; a std::thread of its own checks the age of the last feed and, once
-// it exceeds the timeout while armed, calls the stop function once and latches tripped().
+// Stops the motor when the control loop itself stalls (docs/architecture.md, "The real rig"). The
+// loop feeds the watchdog each period; a std::thread of its own checks the age of the last feed
+// and, once it exceeds the timeout while armed, calls the stop function once and latches tripped().
 //
 // Only atomics cross the threads here. The stop function runs on the watchdog's thread, so it
 // must be thread safe by itself: SerialRig passes ElmoDrive::emergencyStop(), which writes the
