@@ -132,10 +132,8 @@ void TestCliSerial::faultDuringTheRunEndsItWithTheLogIntact() {
   QTemporaryDir dir;
   const QString csv = dir.filePath(QStringLiteral("run.csv"));
   QProcess cli;
-  cli.start(QStringLiteral(POSITIONER_CLI), serialRun(emu, "20") + QStringList{"--csv", csv});
-  QVERIFY(cli.waitForStarted(5000));
   // Half a second into the run (TC commands the drive took), the encoder goes silent.
-  QTRY_VERIFY_WITH_TIMEOUT(emu.state().value("tc_count").toInt() >= 50, 10000);
+  PS_START_CLI_UNTIL_TC(cli, (serialRun(emu, "20") + QStringList{"--csv", csv}), emu, 50, 10000);
   const int tcBefore = emu.state().value("tc_count").toInt();
   QVERIFY(emu.inject("encoder-silence"));
   const int tcAfter = emu.state().value("tc_count").toInt();

@@ -152,10 +152,8 @@ class TestIdentifySerial : public QObject {
     ps::test::EmulatorProcess emu;
     PS_START_EMULATOR(emu, "--plant", "ideal-stribeck", "--noise", "off");
     QProcess cli;
-    cli.start(QStringLiteral(POSITIONER_CLI), serialArgs(emu));
-    QVERIFY(cli.waitForStarted(5000));
     // Two seconds into the sweep (TC commands the drive took), the encoder goes silent.
-    QTRY_VERIFY_WITH_TIMEOUT(emu.state().value("tc_count").toInt() >= 200, 15000);
+    PS_START_CLI_UNTIL_TC(cli, serialArgs(emu), emu, 200, 15000);
     QVERIFY(emu.inject("encoder-silence"));
     QVERIFY(cli.waitForFinished(15000));
     const QString err = QString::fromUtf8(cli.readAllStandardError());
@@ -171,9 +169,7 @@ class TestIdentifySerial : public QObject {
     ps::test::EmulatorProcess emu;
     PS_START_EMULATOR(emu, "--plant", "ideal-stribeck", "--noise", "off");
     QProcess cli;
-    cli.start(QStringLiteral(POSITIONER_CLI), serialArgs(emu));
-    QVERIFY(cli.waitForStarted(5000));
-    QTRY_VERIFY_WITH_TIMEOUT(emu.state().value("tc_count").toInt() >= 100, 15000);
+    PS_START_CLI_UNTIL_TC(cli, serialArgs(emu), emu, 100, 15000);
     cli.terminate();  // SIGTERM, as a Ctrl-C would send SIGINT
     QVERIFY(cli.waitForFinished(10000));
     QCOMPARE(cli.exitStatus(), QProcess::NormalExit);

@@ -27,20 +27,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-DrivePortSettings driveSettings(const ScriptedPeer& peer) {
-  DrivePortSettings s;
-  s.path = peer.path();
-  s.setupTimeoutMs = 300;
-  return s;
-}
-
-EncoderPortSettings encoderSettings(const ScriptedPeer& peer, int replyTimeoutMs = 50) {
-  EncoderPortSettings s;
-  s.path = peer.path();
-  s.replyTimeoutMs = replyTimeoutMs;
-  return s;
-}
-
 bool contains(const std::string& text, const char* part) {
   return text.find(part) != std::string::npos;
 }

@@ -107,21 +107,6 @@ class PtyPeer {
   std::thread m_thread;
 };
 
-DrivePortSettings driveSettings(const PtyPeer& peer) {
-  DrivePortSettings s;
-  s.path = peer.path();
-  s.setupTimeoutMs = 300;
-  return s;
-}
-
-// Generous timeouts: the peer thread shares two loaded cores with builds.
-EncoderPortSettings encoderSettings(const PtyPeer& peer, int replyTimeoutMs = 50) {
-  EncoderPortSettings s;
-  s.path = peer.path();
-  s.replyTimeoutMs = replyTimeoutMs;
-  return s;
-}
-
 }  // namespace
 
 class TestSerialPty : public QObject {

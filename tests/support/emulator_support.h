@@ -134,3 +134,10 @@ inline QStringList serialRigArgs(const EmulatorProcess& emu) {
   if (!QFileInfo::exists(ps::test::emulatorProgram()))                                  \
     QSKIP(qPrintable("positioner-emulator not built: " + ps::test::emulatorProgram())); \
   QVERIFY2((emulator).start(QStringList{__VA_ARGS__}), "the emulator did not print its ports")
+
+// Starts positioner-cli with `args` and waits until the emulated drive has taken `count` TC
+// commands (the loop is running on the rig).
+#define PS_START_CLI_UNTIL_TC(cli, args, emulator, count, timeoutMs) \
+  (cli).start(QStringLiteral(POSITIONER_CLI), args);                 \
+  QVERIFY((cli).waitForStarted(5000));                               \
+  QTRY_VERIFY_WITH_TIMEOUT((emulator).state().value("tc_count").toInt() >= (count), timeoutMs)

@@ -8,7 +8,26 @@
 #include <string>
 #include <vector>
 
+#include "serial_settings.h"
+
 namespace ps::test {
+
+// Port settings for a device under test on a peer (in-process or pty), with short timeouts.
+template <class Peer>
+DrivePortSettings driveSettings(const Peer& peer) {
+  DrivePortSettings s;
+  s.path = peer.path();
+  s.setupTimeoutMs = 300;
+  return s;
+}
+
+template <class Peer>
+EncoderPortSettings encoderSettings(const Peer& peer, int replyTimeoutMs = 50) {
+  EncoderPortSettings s;
+  s.path = peer.path();
+  s.replyTimeoutMs = replyTimeoutMs;
+  return s;
+}
 
 struct Chunk {
   std::string bytes;
