@@ -1,8 +1,9 @@
-# Executables. Each front end lives in its own folder; the libraries hold the logic.
+# Executables. Each front end lives in its own folder; the libraries hold the logic. Includes
+# name the folder ("session/session.h"): the include root is app/.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.h)
 list(FILTER cli_sources EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(positioner_cli_lib STATIC ${cli_sources})
-target_include_directories(positioner_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_include_directories(positioner_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(positioner_cli_lib PUBLIC positioner_devices positioner_session Qt6::Core PRIVATE positioner_warnings)
 
 qt_add_executable(positioner-cli cli/main.cpp)
@@ -11,7 +12,7 @@ target_link_libraries(positioner-cli PRIVATE positioner_cli_lib positioner_warni
 file(GLOB docs_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/docs-tool/*.cpp)
 if(docs_sources AND TARGET positioner_plots)
   qt_add_executable(positioner-docs ${docs_sources})
-  target_include_directories(positioner-docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/docs-tool)
+  target_include_directories(positioner-docs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(positioner-docs PRIVATE positioner_plots positioner_devices positioner_warnings)
 endif()
 
@@ -19,7 +20,7 @@ endif()
 file(GLOB session_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp)
 if(session_sources)
   add_library(positioner_session STATIC ${session_sources} session/session.h)
-  target_include_directories(positioner_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/session)
+  target_include_directories(positioner_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(positioner_session PUBLIC positioner_devices Qt6::Core PRIVATE positioner_warnings)
 endif()
 
@@ -28,7 +29,7 @@ file(GLOB studio_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/studio/*.
 list(FILTER studio_sources EXCLUDE REGEX ".*/main\\.cpp$")
 if(studio_sources AND TARGET positioner_session AND TARGET positioner_plots)
   add_library(positioner_studio_lib STATIC ${studio_sources})
-  target_include_directories(positioner_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/studio)
+  target_include_directories(positioner_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(positioner_studio_lib PUBLIC positioner_session positioner_plots
                         positioner_devices Qt6::Widgets Qt6::Svg PRIVATE positioner_warnings)
   qt_add_executable(positioner-studio studio/main.cpp)
@@ -39,6 +40,6 @@ endif()
 file(GLOB emulator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/*.cpp)
 if(emulator_sources)
   qt_add_executable(positioner-emulator ${emulator_sources})
-  target_include_directories(positioner-emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/emulator)
+  target_include_directories(positioner-emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(positioner-emulator PRIVATE positioner_devices positioner_warnings)
 endif()

@@ -5,7 +5,7 @@
 #include <QCoreApplication>
 #include <cstdio>
 
-#include "presets.h"
+#include "devices/formats/presets.h"
 #include "report.h"
 
 int main(int argc, char** argv) {

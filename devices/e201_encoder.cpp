@@ -1,6 +1,6 @@
-#include "e201_encoder.h"
+#include "devices/e201_encoder.h"
 
-#include "serial_byte_port.h"
+#include "devices/serial_byte_port.h"
 
 #include <cmath>
 #include <utility>

@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
-#include "byte_port.h"
-#include "codecs/e201_codec.h"
-#include "serial_settings.h"
+#include "devices/byte_port.h"
+#include "devices/codecs/e201_codec.h"
+#include "devices/serial_settings.h"
 
 namespace ps {
 

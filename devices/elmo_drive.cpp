@@ -1,6 +1,6 @@
-#include "elmo_drive.h"
+#include "devices/elmo_drive.h"
 
-#include "serial_byte_port.h"
+#include "devices/serial_byte_port.h"
 
 #include <charconv>
 #include <cmath>

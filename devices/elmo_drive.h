@@ -23,9 +23,9 @@
 #include <string>
 #include <string_view>
 
-#include "byte_port.h"
-#include "codecs/elmo_reply_parser.h"
-#include "serial_settings.h"
+#include "devices/byte_port.h"
+#include "devices/codecs/elmo_reply_parser.h"
+#include "devices/serial_settings.h"
 
 namespace ps {
 

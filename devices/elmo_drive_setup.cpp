@@ -1,7 +1,7 @@
 // ElmoDrive's set-up and recovery: open (identify, torque mode), motorOn, safeStop,
 // latchedFault and resync, each a short run of transactions with its reply timeout. The link
 // itself (writes, reads, matching replies) and the per-period exchange are in elmo_drive.cpp.
-#include "elmo_drive.h"
+#include "devices/elmo_drive.h"
 
 namespace ps {
 

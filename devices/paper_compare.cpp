@@ -1,4 +1,4 @@
-#include "paper_compare.h"
+#include "devices/paper_compare.h"
 
 namespace ps {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 namespace ps {
 

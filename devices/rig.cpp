@@ -1,4 +1,4 @@
-#include "rig.h"
+#include "devices/rig.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "rig_watchdog.h"
+#include "devices/rig_watchdog.h"
 
 #include <algorithm>
 #include <utility>

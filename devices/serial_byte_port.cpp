@@ -1,4 +1,4 @@
-#include "serial_byte_port.h"
+#include "devices/serial_byte_port.h"
 
 #include <poll.h>
 #include <unistd.h>

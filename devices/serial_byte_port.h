@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "byte_port.h"
+#include "devices/byte_port.h"
 
 namespace ps {
 

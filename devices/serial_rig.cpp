@@ -1,4 +1,4 @@
-#include "serial_rig.h"
+#include "devices/serial_rig.h"
 
 #include "units.h"
 

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "e201_encoder.h"
-#include "elmo_drive.h"
-#include "rig.h"
-#include "rig_watchdog.h"
-#include "serial_settings.h"
+#include "devices/e201_encoder.h"
+#include "devices/elmo_drive.h"
+#include "devices/rig.h"
+#include "devices/rig_watchdog.h"
+#include "devices/serial_settings.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "serial_settings.h"
+#include "devices/serial_settings.h"
 
 #include <cmath>
 #include <vector>

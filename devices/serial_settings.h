@@ -10,7 +10,7 @@
 // validate() requires replyTimeoutMs + periodWaitMs ≤ 90 % of the period.
 #include <string>
 
-#include "codecs/e201_codec.h"
+#include "devices/codecs/e201_codec.h"
 
 namespace ps {
 

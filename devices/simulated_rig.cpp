@@ -1,4 +1,4 @@
-#include "simulated_rig.h"
+#include "devices/simulated_rig.h"
 
 #include <cmath>
 

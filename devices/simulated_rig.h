@@ -5,8 +5,8 @@
 // rest (with the motor off and no compensation, 70 kg at 0.6 m would otherwise fall).
 #include <memory>
 
+#include "devices/rig.h"
 #include "experiment/scenario.h"
-#include "rig.h"
 
 namespace ps {
 

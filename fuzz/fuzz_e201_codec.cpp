@@ -17,7 +17,7 @@
 #include <string_view>
 #include <vector>
 
-#include "codecs/e201_codec.h"
+#include "devices/codecs/e201_codec.h"
 
 using namespace ps;
 

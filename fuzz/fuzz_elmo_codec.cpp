@@ -18,8 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include "codecs/elmo_codec.h"
-#include "codecs/elmo_reply_parser.h"
+#include "devices/codecs/elmo_codec.h"
+#include "devices/codecs/elmo_reply_parser.h"
 
 using namespace ps;
 

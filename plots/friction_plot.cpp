@@ -1,4 +1,4 @@
-#include "friction_plot.h"
+#include "plots/friction_plot.h"
 
 #include <qcustomplot.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "plot_style.h"
+#include "plots/plot_style.h"
 
 namespace ps {
 

@@ -1,12 +1,12 @@
-#include "live_plot.h"
+#include "plots/live_plot.h"
 
 #include <QLoggingCategory>
 #include <QMouseEvent>
 #include <QWheelEvent>
 #include <cmath>
 
-#include "live_plot_private.h"
-#include "plot_style.h"
+#include "plots/live_plot_private.h"
+#include "plots/plot_style.h"
 #include "units.h"
 
 Q_LOGGING_CATEGORY(lcLivePlot, "ps.plots.live")

@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "live_plot.h"
-#include "trace_buffer.h"
+#include "plots/live_plot.h"
+#include "plots/trace_buffer.h"
 #include "units.h"
 
 namespace ps {

@@ -1,7 +1,7 @@
 #include <QVBoxLayout>
 
-#include "live_plot_private.h"
-#include "plot_style.h"
+#include "plots/live_plot_private.h"
+#include "plots/plot_style.h"
 #include "units.h"
 
 namespace ps {

@@ -1,11 +1,11 @@
-#include "overlay_plot.h"
+#include "plots/overlay_plot.h"
 
 #include <qcustomplot.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "plot_style.h"
+#include "plots/plot_style.h"
 #include "units.h"
 
 namespace ps {

@@ -1,8 +1,8 @@
-#include "run_plot.h"
+#include "plots/run_plot.h"
 
 #include <qcustomplot.h>
 
-#include "plot_style.h"
+#include "plots/plot_style.h"
 #include "units.h"
 
 namespace ps {

@@ -1,11 +1,11 @@
-#include "spectrum_plot.h"
+#include "plots/spectrum_plot.h"
 
 #include <qcustomplot.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "plot_style.h"
+#include "plots/plot_style.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "trace_buffer.h"
+#include "plots/trace_buffer.h"
 
 #include <algorithm>
 #include <cmath>

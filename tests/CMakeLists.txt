@@ -1,7 +1,8 @@
 # QtTest suites, one executable per file, labelled by folder: tests/<label>/test_*.cpp. The
-# folders mirror the sources: cli/ holds the suites that run the positioner-cli binary.
+# folders mirror the sources (core/, devices/ with its codecs and formats, session/, plots/,
+# studio/); cli/ holds the suites that run the positioner-cli binary.
 # CLI tests find the binary through POSITIONER_CLI.
-foreach(label core paper devices gui cli)
+foreach(label core paper devices cli session plots studio)
   file(GLOB suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
   foreach(source ${suites})
     get_filename_component(name ${source} NAME_WE)
@@ -9,7 +10,7 @@ foreach(label core paper devices gui cli)
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE positioner_devices positioner_cli_lib Qt6::Test
                           positioner_warnings)
-    if(label STREQUAL "gui")
+    if(label MATCHES "^(session|plots|studio)$")
       target_link_libraries(${target} PRIVATE positioner_plots)
       foreach(lib positioner_session positioner_studio_lib)
         if(TARGET ${lib})
@@ -21,7 +22,7 @@ foreach(label core paper devices gui cli)
           POSITIONER_STUDIO="$<TARGET_FILE:positioner-studio>")
       endif()
     endif()
-    if(TARGET positioner-emulator AND (label STREQUAL "devices" OR label STREQUAL "gui" OR label STREQUAL "cli"))
+    if(TARGET positioner-emulator AND (label MATCHES "^(devices|cli|session|studio)$"))
       target_compile_definitions(${target} PRIVATE
         POSITIONER_EMULATOR="$<TARGET_FILE:positioner-emulator>")
     endif()
@@ -37,7 +38,7 @@ foreach(label core paper devices gui cli)
     # 10 ms, the scripted-pty suite times replies in tens of ms and the watchdog's is fed every
     # 5 ms: they run alone, so a neighbouring suite's load does not stretch a period. The
     # in-process scripted suite (devices_test_serial_devices) needs neither ptys nor a pace.
-    if(target MATCHES "^(devices_test_serial_pty|devices_test_rig_watchdog|devices_test_serial_rig|devices_test_emulator|cli_test_cli_serial|devices_test_identify_serial|gui_test_device_panel)$")
+    if(target MATCHES "^(devices_test_serial_pty|devices_test_rig_watchdog|devices_test_serial_rig|devices_test_emulator|cli_test_cli_serial|cli_test_identify_serial|studio_test_device_panel)$")
       set_tests_properties(${target} PROPERTIES RUN_SERIAL TRUE)
     endif()
   endforeach()

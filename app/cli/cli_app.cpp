@@ -1,15 +1,15 @@
-#include "cli_app.h"
+#include "cli/cli_app.h"
 
 #include <QDir>
 #include <QFileInfo>
 #include <QRegularExpression>
 
-#include "cli_identify.h"
-#include "cli_options.h"
-#include "cli_report.h"
-#include "cli_serial_run.h"
-#include "csv_log.h"
-#include "presets.h"
+#include "cli/cli_identify.h"
+#include "cli/cli_options.h"
+#include "cli/cli_report.h"
+#include "cli/cli_serial_run.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/presets.h"
 
 namespace ps::cli {
 

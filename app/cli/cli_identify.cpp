@@ -1,4 +1,4 @@
-#include "cli_identify.h"
+#include "cli/cli_identify.h"
 
 #include <QCommandLineParser>
 #include <QDir>
@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <optional>
 
-#include "cli_identify_output.h"
-#include "cli_identify_serial.h"
-#include "cli_options.h"
-#include "cli_reader.h"
-#include "cli_serial_options.h"
-#include "cli_values.h"
-#include "csv_log.h"
+#include "cli/cli_identify_output.h"
+#include "cli/cli_identify_serial.h"
+#include "cli/cli_options.h"
+#include "cli/cli_reader.h"
+#include "cli/cli_serial_options.h"
+#include "cli/cli_values.h"
+#include "devices/formats/csv_log.h"
 #include "identification/identification.h"
 #include "identification/sweep_simulation.h"
 #include "model/payload.h"

@@ -15,8 +15,8 @@
 #include <optional>
 #include <string>
 
-#include "identification_export.h"
-#include "presets.h"
+#include "devices/formats/identification_export.h"
+#include "devices/formats/presets.h"
 
 namespace ps::cli {
 

@@ -1,8 +1,8 @@
-#include "cli_identify_output.h"
+#include "cli/cli_identify_output.h"
 
 #include <cmath>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace ps::cli {
 

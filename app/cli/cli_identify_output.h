@@ -6,9 +6,9 @@
 #include <QStringList>
 #include <span>
 
-#include "cli_identify.h"
+#include "cli/cli_identify.h"
+#include "devices/formats/identification_export.h"
 #include "identification/identification.h"
-#include "identification_export.h"
 
 namespace ps::cli {
 

@@ -1,11 +1,11 @@
-#include "cli_identify_serial.h"
+#include "cli/cli_identify_serial.h"
 
 #include <unistd.h>
 #include <algorithm>
 #include <memory>
 
-#include "cli_serial_session.h"
-#include "session.h"
+#include "cli/cli_serial_session.h"
+#include "session/session.h"
 
 namespace ps::cli {
 

@@ -13,7 +13,7 @@
 #include <QTextStream>
 #include <vector>
 
-#include "cli_identify.h"
+#include "cli/cli_identify.h"
 
 namespace ps::cli {
 

@@ -1,10 +1,10 @@
-#include "cli_options.h"
+#include "cli/cli_options.h"
 
 #include <QCommandLineParser>
 #include <span>
 
-#include "cli_reader.h"
-#include "cli_requests.h"
+#include "cli/cli_reader.h"
+#include "cli/cli_requests.h"
 
 namespace ps::cli {
 

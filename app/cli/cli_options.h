@@ -14,9 +14,9 @@
 #include <optional>
 #include <vector>
 
+#include "devices/formats/presets.h"
+#include "devices/serial_settings.h"
 #include "experiment/scenario.h"
-#include "presets.h"
-#include "serial_settings.h"
 
 namespace ps::cli {
 

@@ -1,6 +1,6 @@
-#include "cli_reader.h"
+#include "cli/cli_reader.h"
 
-#include "cli_values.h"
+#include "cli/cli_values.h"
 
 namespace ps::cli {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 namespace ps::cli {
 

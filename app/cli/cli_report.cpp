@@ -1,4 +1,4 @@
-#include "cli_report.h"
+#include "cli/cli_report.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>

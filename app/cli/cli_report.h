@@ -9,7 +9,7 @@
 #include <QString>
 #include <vector>
 
-#include "cli_options.h"
+#include "cli/cli_options.h"
 #include "experiment/runner.h"
 
 namespace ps::cli {

@@ -1,11 +1,11 @@
-#include "cli_requests.h"
+#include "cli/cli_requests.h"
 
 #include <QDir>
 
-#include "cli_serial_options.h"
-#include "cli_values.h"
+#include "cli/cli_serial_options.h"
+#include "cli/cli_values.h"
+#include "devices/paper_compare.h"
 #include "experiment/paper_scenarios.h"
-#include "paper_compare.h"
 
 namespace ps::cli {
 

@@ -4,8 +4,8 @@
 // tunings come from the catalog. Every scenario is validated; the reader keeps the first problem.
 #include <QString>
 
-#include "cli_options.h"
-#include "cli_reader.h"
+#include "cli/cli_options.h"
+#include "cli/cli_reader.h"
 
 namespace ps::cli {
 

@@ -1,6 +1,6 @@
-#include "cli_serial_options.h"
+#include "cli/cli_serial_options.h"
 
-#include "session.h"
+#include "session/session.h"
 
 namespace ps::cli {
 

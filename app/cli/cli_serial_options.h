@@ -8,8 +8,8 @@
 // refusal is bad input (exit 2) before anything opens.
 #include <optional>
 
-#include "cli_options.h"
-#include "cli_reader.h"
+#include "cli/cli_options.h"
+#include "cli/cli_reader.h"
 
 namespace ps::cli {
 

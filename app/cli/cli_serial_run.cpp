@@ -1,13 +1,13 @@
-#include "cli_serial_run.h"
+#include "cli/cli_serial_run.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <optional>
 
-#include "cli_report.h"
-#include "cli_serial_session.h"
-#include "csv_log.h"
-#include "session.h"
+#include "cli/cli_report.h"
+#include "cli/cli_serial_session.h"
+#include "devices/formats/csv_log.h"
+#include "session/session.h"
 
 namespace ps::cli {
 

@@ -12,7 +12,7 @@
 #include <QString>
 #include <QTextStream>
 
-#include "cli_options.h"
+#include "cli/cli_options.h"
 
 namespace ps::cli {
 

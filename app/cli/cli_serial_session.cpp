@@ -1,4 +1,4 @@
-#include "cli_serial_session.h"
+#include "cli/cli_serial_session.h"
 
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -7,8 +7,8 @@
 #include <QTimer>
 #include <memory>
 
-#include "cli_interrupt.h"
-#include "serial_rig.h"
+#include "cli/cli_interrupt.h"
+#include "devices/serial_rig.h"
 
 namespace ps::cli {
 

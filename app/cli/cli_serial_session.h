@@ -7,8 +7,8 @@
 #include <QtGlobal>
 #include <functional>
 
-#include "serial_settings.h"
-#include "session.h"
+#include "devices/serial_settings.h"
+#include "session/session.h"
 
 class QObject;
 

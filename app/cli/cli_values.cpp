@@ -1,4 +1,4 @@
-#include "cli_values.h"
+#include "cli/cli_values.h"
 
 #include <QLocale>
 #include <cmath>

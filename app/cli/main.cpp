@@ -3,7 +3,7 @@
 #include <QTextStream>
 #include <cstdio>
 
-#include "cli_app.h"
+#include "cli/cli_app.h"
 
 int main(int argc, char** argv) {
   QCoreApplication app(argc, argv);

@@ -1,4 +1,4 @@
-#include "identification_accuracy.h"
+#include "docs-tool/identification_accuracy.h"
 
 #include <QTextStream>
 #include <algorithm>

@@ -1,7 +1,7 @@
 #pragma once
 #include <QString>
 
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 namespace ps {
 // The identification's measured accuracy on the simulated rig, as markdown tables: known

@@ -6,7 +6,7 @@
 #include <QDir>
 #include <cstdio>
 
-#include "reproduction.h"
+#include "docs-tool/reproduction.h"
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");

@@ -1,4 +1,4 @@
-#include "noise_sensitivity.h"
+#include "docs-tool/noise_sensitivity.h"
 
 #include <QTextStream>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "reproduction.h"
+#include "docs-tool/reproduction.h"
 
 #include <QFile>
 #include <QTextStream>
@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/formats/presets.h"
+#include "docs-tool/identification_accuracy.h"
+#include "docs-tool/noise_sensitivity.h"
 #include "experiment/spread.h"
-#include "identification_accuracy.h"
-#include "noise_sensitivity.h"
-#include "presets.h"
-#include "run_plot.h"
+#include "plots/run_plot.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "control_command.h"
+#include "emulator/control_command.h"
 
 namespace ps::emu {
 namespace {

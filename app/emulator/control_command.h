@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "fault_set.h"
+#include "emulator/fault_set.h"
 
 namespace ps::emu {
 

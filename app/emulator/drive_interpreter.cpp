@@ -1,11 +1,11 @@
-#include "drive_interpreter.h"
+#include "emulator/drive_interpreter.h"
 
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <optional>
 
-#include "codecs/elmo_codec.h"
+#include "devices/codecs/elmo_codec.h"
 #include "units.h"
 
 namespace ps::emu {

@@ -7,8 +7,8 @@
 #include <string>
 #include <string_view>
 
-#include "emulated_shaft.h"
-#include "fault_set.h"
+#include "emulator/emulated_shaft.h"
+#include "emulator/fault_set.h"
 
 namespace ps::emu {
 

@@ -1,6 +1,6 @@
-#include "drive_responder.h"
+#include "emulator/drive_responder.h"
 
-#include "codecs/elmo_codec.h"
+#include "devices/codecs/elmo_codec.h"
 
 namespace ps::emu {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <string_view>
 
-#include "drive_interpreter.h"
-#include "fault_set.h"
+#include "emulator/drive_interpreter.h"
+#include "emulator/fault_set.h"
 
 namespace ps::emu {
 

@@ -1,4 +1,4 @@
-#include "emulated_shaft.h"
+#include "emulator/emulated_shaft.h"
 
 #include <algorithm>
 #include <cmath>

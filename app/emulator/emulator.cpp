@@ -1,4 +1,4 @@
-#include "emulator.h"
+#include "emulator/emulator.h"
 
 #include <poll.h>
 #include <unistd.h>
@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <ctime>
 
-#include "json_line.h"
+#include "emulator/json_line.h"
 #include "model/axis.h"
 
 Q_LOGGING_CATEGORY(lcEmulator, "ps.emulator", QtInfoMsg)

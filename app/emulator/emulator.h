@@ -7,14 +7,14 @@
 #include <string_view>
 #include <vector>
 
-#include "control_command.h"
-#include "drive_interpreter.h"
-#include "drive_responder.h"
-#include "emulated_shaft.h"
-#include "emulator_options.h"
-#include "encoder_responder.h"
-#include "fault_set.h"
-#include "pty_port.h"
+#include "emulator/control_command.h"
+#include "emulator/drive_interpreter.h"
+#include "emulator/drive_responder.h"
+#include "emulator/emulated_shaft.h"
+#include "emulator/emulator_options.h"
+#include "emulator/encoder_responder.h"
+#include "emulator/fault_set.h"
+#include "emulator/pty_port.h"
 
 namespace ps::emu {
 

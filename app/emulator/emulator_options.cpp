@@ -1,10 +1,10 @@
-#include "emulator_options.h"
+#include "emulator/emulator_options.h"
 
 #include <QCommandLineParser>
 #include <cmath>
 
+#include "devices/formats/presets.h"
 #include "experiment/paper_scenarios.h"
-#include "presets.h"
 
 namespace ps::emu {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "emulator/fault_set.h"
 #include "experiment/scenario.h"
-#include "fault_set.h"
 
 namespace ps::emu {
 

@@ -1,4 +1,4 @@
-#include "encoder_responder.h"
+#include "emulator/encoder_responder.h"
 
 #include <cmath>
 

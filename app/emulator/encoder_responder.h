@@ -7,9 +7,9 @@
 #include <string>
 #include <string_view>
 
-#include "codecs/e201_codec.h"
-#include "emulated_shaft.h"
-#include "fault_set.h"
+#include "devices/codecs/e201_codec.h"
+#include "emulator/emulated_shaft.h"
+#include "emulator/fault_set.h"
 
 namespace ps::emu {
 

@@ -1,4 +1,4 @@
-#include "fault_set.h"
+#include "emulator/fault_set.h"
 
 #include <algorithm>
 #include <array>

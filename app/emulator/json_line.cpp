@@ -1,4 +1,4 @@
-#include "json_line.h"
+#include "emulator/json_line.h"
 
 #include <array>
 #include <charconv>

@@ -6,8 +6,8 @@
 #include <QCoreApplication>
 #include <cstdio>
 
-#include "emulator.h"
-#include "emulator_options.h"
+#include "emulator/emulator.h"
+#include "emulator/emulator_options.h"
 
 int main(int argc, char** argv) {
   QCoreApplication app(argc, argv);

@@ -12,8 +12,8 @@
 #include <variant>
 #include <vector>
 
-#include "sample_ring.h"
-#include "session.h"
+#include "session/sample_ring.h"
+#include "session/session.h"
 
 namespace ps {
 

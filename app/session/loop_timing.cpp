@@ -1,4 +1,4 @@
-#include "loop_timing.h"
+#include "session/loop_timing.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-#include "loop_worker.h"
+#include "session/loop_worker.h"
 
-#include "realtime_priority.h"
+#include "session/realtime_priority.h"
 
 #include <QCoreApplication>
 #include <algorithm>

@@ -9,11 +9,11 @@
 #include <functional>
 #include <memory>
 
+#include "devices/formats/live_log.h"
 #include "experiment/live_loop.h"
-#include "live_log.h"
-#include "loop_channel.h"
-#include "loop_timing.h"
-#include "run_recorder.h"
+#include "session/loop_channel.h"
+#include "session/loop_timing.h"
+#include "session/run_recorder.h"
 
 namespace ps {
 

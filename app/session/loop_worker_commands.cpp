@@ -2,7 +2,7 @@
 // the rig's and the session's here, the motion's handed on to the live loop.
 #include <type_traits>
 
-#include "loop_worker.h"
+#include "session/loop_worker.h"
 
 namespace ps {
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <utility>
 
-#include "loop_worker.h"
+#include "session/loop_worker.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "realtime_priority.h"
+#include "session/realtime_priority.h"
 
 #include <pthread.h>
 #include <sched.h>

@@ -1,4 +1,4 @@
-#include "run_recorder.h"
+#include "session/run_recorder.h"
 
 #include <cmath>
 

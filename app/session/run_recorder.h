@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "session.h"
+#include "session/session.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "session.h"
+#include "session/session.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <deque>
 
-#include "csv_log.h"
-#include "loop_channel.h"
-#include "loop_worker.h"
+#include "devices/formats/csv_log.h"
+#include "session/loop_channel.h"
+#include "session/loop_worker.h"
 
 Q_LOGGING_CATEGORY(lcSession, "positioner.session", QtWarningMsg)
 

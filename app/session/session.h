@@ -12,10 +12,10 @@
 #include <optional>
 #include <vector>
 
+#include "devices/rig.h"
 #include "experiment/live_loop.h"
 #include "experiment/runner.h"
-#include "rig.h"
-#include "sweep_outcome.h"
+#include "session/sweep_outcome.h"
 
 namespace ps {
 

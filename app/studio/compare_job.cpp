@@ -1,10 +1,10 @@
-#include "compare_job.h"
+#include "studio/compare_job.h"
 
 #include <QLoggingCategory>
 #include <memory>
 
-#include "paper_compare.h"
-#include "presets.h"
+#include "devices/formats/presets.h"
+#include "devices/paper_compare.h"
 
 Q_LOGGING_CATEGORY(lcCompare, "ps.studio.compare", QtInfoMsg)
 

@@ -1,4 +1,4 @@
-#include "compare_view.h"
+#include "studio/compare_view.h"
 
 #include <qcustomplot.h>
 
@@ -21,10 +21,10 @@
 #include <QTableView>
 #include <QVBoxLayout>
 
-#include "compare_job.h"
-#include "overlay_plot.h"
-#include "plot_export.h"
-#include "run_store.h"
+#include "plots/overlay_plot.h"
+#include "plots/plot_export.h"
+#include "studio/compare_job.h"
+#include "studio/run_store.h"
 
 namespace ps {
 

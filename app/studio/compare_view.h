@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "devices/formats/presets.h"
 #include "experiment/scenario.h"
-#include "presets.h"
 
 class QComboBox;
 class QCheckBox;

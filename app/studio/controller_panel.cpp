@@ -1,4 +1,4 @@
-#include "controller_panel.h"
+#include "studio/controller_panel.h"
 
 #include <QButtonGroup>
 #include <QComboBox>
@@ -10,7 +10,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "number_field.h"
+#include "studio/number_field.h"
 
 namespace ps {
 

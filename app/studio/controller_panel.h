@@ -6,8 +6,8 @@
 #include <QWidget>
 #include <optional>
 
-#include "presets.h"
-#include "session.h"
+#include "devices/formats/presets.h"
+#include "session/session.h"
 
 class QButtonGroup;
 class QComboBox;

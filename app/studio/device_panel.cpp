@@ -1,4 +1,4 @@
-#include "device_panel.h"
+#include "studio/device_panel.h"
 
 #include <QComboBox>
 #include <QFormLayout>
@@ -11,8 +11,8 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
-#include "serial_rig.h"
-#include "simulated_rig.h"
+#include "devices/serial_rig.h"
+#include "devices/simulated_rig.h"
 
 namespace ps {
 

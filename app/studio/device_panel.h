@@ -14,8 +14,8 @@
 #include <memory>
 #include <optional>
 
-#include "serial_settings.h"
-#include "session.h"
+#include "devices/serial_settings.h"
+#include "session/session.h"
 
 class QComboBox;
 class QLabel;

@@ -1,4 +1,4 @@
-#include "escape_stop_filter.h"
+#include "studio/escape_stop_filter.h"
 
 #include <QKeyEvent>
 

@@ -1,4 +1,4 @@
-#include "estop_bar.h"
+#include "studio/estop_bar.h"
 
 #include <QHBoxLayout>
 #include <QLabel>

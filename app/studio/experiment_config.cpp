@@ -1,4 +1,4 @@
-#include "experiment_config.h"
+#include "studio/experiment_config.h"
 
 #include <QFile>
 #include <QJsonDocument>
@@ -8,8 +8,8 @@
 #include <initializer_list>
 #include <vector>
 
-#include "json_reader.h"
-#include "presets.h"
+#include "devices/formats/json_reader.h"
+#include "devices/formats/presets.h"
 
 namespace ps {
 

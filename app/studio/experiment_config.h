@@ -18,7 +18,7 @@
 #include <QString>
 #include <optional>
 
-#include "session.h"
+#include "session/session.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "identify_dialog.h"
+#include "studio/identify_dialog.h"
 
 #include <QComboBox>
 #include <QFileDialog>
@@ -14,11 +14,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "controller_panel.h"
-#include "identify_live_job.h"
-#include "identify_results_view.h"
-#include "identify_setup_form.h"
-#include "plant_panel.h"
+#include "studio/controller_panel.h"
+#include "studio/identify_live_job.h"
+#include "studio/identify_results_view.h"
+#include "studio/identify_setup_form.h"
+#include "studio/plant_panel.h"
 
 namespace ps {
 

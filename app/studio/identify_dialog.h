@@ -14,7 +14,7 @@
 #include <functional>
 #include <optional>
 
-#include "identify_job.h"
+#include "studio/identify_job.h"
 
 class QComboBox;
 class QLabel;

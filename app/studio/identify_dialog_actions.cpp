@@ -5,11 +5,11 @@
 #include <QFileInfo>
 #include <QMessageBox>
 
-#include "controller_panel.h"
-#include "identify_dialog.h"
-#include "identify_results_view.h"
-#include "plant_panel.h"
-#include "plot_export.h"
+#include "plots/plot_export.h"
+#include "studio/controller_panel.h"
+#include "studio/identify_dialog.h"
+#include "studio/identify_results_view.h"
+#include "studio/plant_panel.h"
 
 namespace ps {
 

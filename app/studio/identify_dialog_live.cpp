@@ -2,9 +2,9 @@
 #include <QComboBox>
 #include <QLabel>
 
-#include "identify_dialog.h"
-#include "identify_live_job.h"
-#include "identify_setup_form.h"
+#include "studio/identify_dialog.h"
+#include "studio/identify_live_job.h"
+#include "studio/identify_setup_form.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "identify_job.h"
+#include "studio/identify_job.h"
 
 #include <QLoggingCategory>
 #include <QThread>

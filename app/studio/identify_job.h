@@ -8,8 +8,8 @@
 #include <atomic>
 #include <vector>
 
+#include "devices/formats/identification_export.h"
 #include "identification/identification.h"
-#include "identification_export.h"
 
 class QThread;
 

@@ -1,4 +1,4 @@
-#include "identify_live_job.h"
+#include "studio/identify_live_job.h"
 
 #include <QLoggingCategory>
 #include <QThread>

@@ -8,8 +8,8 @@
 #include <QObject>
 #include <QPointer>
 
-#include "identify_job.h"
-#include "session.h"
+#include "session/session.h"
+#include "studio/identify_job.h"
 
 class QThread;
 class QTimer;

@@ -1,4 +1,4 @@
-#include "identify_results_view.h"
+#include "studio/identify_results_view.h"
 
 #include <qcustomplot.h>
 
@@ -10,8 +10,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include "friction_plot.h"
-#include "spectrum_plot.h"
+#include "plots/friction_plot.h"
+#include "plots/spectrum_plot.h"
 
 namespace ps {
 

@@ -5,7 +5,7 @@
 // picker for one velocity or all). Each table cell keeps the exact value in Qt::UserRole.
 #include <QWidget>
 
-#include "identify_job.h"
+#include "studio/identify_job.h"
 
 class QComboBox;
 class QCustomPlot;

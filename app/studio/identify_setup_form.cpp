@@ -1,4 +1,4 @@
-#include "identify_setup_form.h"
+#include "studio/identify_setup_form.h"
 
 #include <QFormLayout>
 #include <QGroupBox>
@@ -11,8 +11,8 @@
 #include <cmath>
 #include <limits>
 
-#include "csv_log.h"
-#include "number_field.h"
+#include "devices/formats/csv_log.h"
+#include "studio/number_field.h"
 
 namespace ps {
 

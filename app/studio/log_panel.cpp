@@ -1,4 +1,4 @@
-#include "log_panel.h"
+#include "studio/log_panel.h"
 
 #include <QDateTime>
 #include <QLoggingCategory>

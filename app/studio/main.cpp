@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <memory>
 
-#include "compare_view.h"
-#include "csv_log.h"
-#include "live_plot.h"
-#include "main_window.h"
-#include "studio_options.h"
+#include "devices/formats/csv_log.h"
+#include "plots/live_plot.h"
+#include "studio/compare_view.h"
+#include "studio/main_window.h"
+#include "studio/studio_options.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "main_window.h"
+#include "studio/main_window.h"
 
 #include <QActionGroup>
 #include <QApplication>
@@ -11,19 +11,19 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
-#include "compare_view.h"
-#include "controller_panel.h"
-#include "device_panel.h"
-#include "escape_stop_filter.h"
-#include "estop_bar.h"
-#include "live_plot.h"
-#include "log_panel.h"
-#include "motion_panel.h"
-#include "plant_panel.h"
-#include "run_list_panel.h"
-#include "run_store.h"
-#include "simulated_rig.h"
-#include "status_panel.h"
+#include "devices/simulated_rig.h"
+#include "plots/live_plot.h"
+#include "studio/compare_view.h"
+#include "studio/controller_panel.h"
+#include "studio/device_panel.h"
+#include "studio/escape_stop_filter.h"
+#include "studio/estop_bar.h"
+#include "studio/log_panel.h"
+#include "studio/motion_panel.h"
+#include "studio/plant_panel.h"
+#include "studio/run_list_panel.h"
+#include "studio/run_store.h"
+#include "studio/status_panel.h"
 
 namespace ps {
 

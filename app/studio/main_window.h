@@ -7,9 +7,9 @@
 #include <optional>
 #include <vector>
 
-#include "presets.h"
-#include "session.h"
-#include "studio_options.h"
+#include "devices/formats/presets.h"
+#include "session/session.h"
+#include "studio/studio_options.h"
 
 class QAction;
 class QActionGroup;

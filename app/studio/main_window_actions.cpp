@@ -8,14 +8,14 @@
 #include <QSaveFile>
 #include <QSettings>
 
-#include "compare_view.h"
-#include "device_panel.h"
-#include "experiment_config.h"
-#include "identify_dialog.h"
-#include "live_plot.h"
-#include "log_panel.h"
-#include "main_window.h"
-#include "plot_export.h"
+#include "plots/live_plot.h"
+#include "plots/plot_export.h"
+#include "studio/compare_view.h"
+#include "studio/device_panel.h"
+#include "studio/experiment_config.h"
+#include "studio/identify_dialog.h"
+#include "studio/log_panel.h"
+#include "studio/main_window.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "motion_panel.h"
+#include "studio/motion_panel.h"
 
 #include <QApplication>
 #include <QComboBox>
@@ -14,7 +14,7 @@
 #include <QVBoxLayout>
 
 #include "experiment/metrics.h"
-#include "number_field.h"
+#include "studio/number_field.h"
 
 namespace ps {
 

@@ -5,7 +5,7 @@
 // session decides and refuses (the emergency stop lives in EStopBar, always visible).
 #include <QWidget>
 
-#include "session.h"
+#include "session/session.h"
 
 class QComboBox;
 class QLabel;

@@ -1,11 +1,11 @@
-#include "number_field.h"
+#include "studio/number_field.h"
 
 #include <QLocale>
 #include <QStyle>
 #include <cmath>
 #include <limits>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace ps {
 

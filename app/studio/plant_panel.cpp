@@ -1,4 +1,4 @@
-#include "plant_panel.h"
+#include "studio/plant_panel.h"
 
 #include <QCheckBox>
 #include <QComboBox>
@@ -9,7 +9,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
-#include "number_field.h"
+#include "studio/number_field.h"
 
 namespace ps {
 

@@ -8,8 +8,8 @@
 #include <array>
 #include <optional>
 
+#include "devices/formats/presets.h"
 #include "experiment/param_schema.h"
-#include "presets.h"
 
 class QCheckBox;
 class QComboBox;

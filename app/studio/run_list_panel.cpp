@@ -1,4 +1,4 @@
-#include "run_list_panel.h"
+#include "studio/run_list_panel.h"
 
 #include <qcustomplot.h>
 
@@ -14,10 +14,10 @@
 #include <QTableView>
 #include <QVBoxLayout>
 
-#include "csv_log.h"
-#include "csv_read.h"
-#include "overlay_plot.h"
-#include "run_store.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/csv_read.h"
+#include "plots/overlay_plot.h"
+#include "studio/run_store.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "run_store.h"
+#include "studio/run_store.h"
 
 #include <QColor>
 #include <algorithm>

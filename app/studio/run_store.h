@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "experiment/runner.h"
-#include "session.h"
+#include "session/session.h"
 
 namespace ps {
 

@@ -1,4 +1,4 @@
-#include "status_panel.h"
+#include "studio/status_panel.h"
 
 #include <QHBoxLayout>
 #include <QLabel>

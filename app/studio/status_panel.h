@@ -3,7 +3,7 @@
 // overruns, dropped samples, θ and θ_d, from Session::status() polled on the drain timer.
 #include <QWidget>
 
-#include "session.h"
+#include "session/session.h"
 
 class QLabel;
 

@@ -1,4 +1,4 @@
-#include "studio_options.h"
+#include "studio/studio_options.h"
 
 #include <QCommandLineParser>
 #include <QFileInfo>
@@ -6,7 +6,7 @@
 #include <QRegularExpression>
 #include <cmath>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace ps {
 

@@ -11,7 +11,7 @@
 #include <QStringList>
 #include <optional>
 
-#include "session.h"
+#include "session/session.h"
 
 namespace ps {
 

@@ -10,10 +10,10 @@
 #include <thread>
 
 #include "bench_stats.h"
+#include "devices/simulated_rig.h"
 #include "event_spin.h"
-#include "live_plot.h"
-#include "session.h"
-#include "simulated_rig.h"
+#include "plots/live_plot.h"
+#include "session/session.h"
 
 namespace ps::bench {
 

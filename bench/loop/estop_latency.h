@@ -2,7 +2,7 @@
 // Emergency-stop latency, end to end: from Session::emergencyStop() on the GUI thread to the
 // rig's disable() on the loop thread, while the GUI thread drains and replots a LivePlot that
 // holds an hour of samples, and then stalls on purpose (a GUI hog) right after the request.
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 namespace ps::bench {
 

@@ -12,14 +12,14 @@
 
 #include "bare_loop.h"
 #include "bench_stats.h"
+#include "devices/formats/presets.h"
+#include "devices/simulated_rig.h"
 #include "estop_latency.h"
 #include "event_spin.h"
 #include "gui_latency_probe.h"
-#include "live_plot.h"
-#include "presets.h"
-#include "session.h"
+#include "plots/live_plot.h"
+#include "session/session.h"
 #include "session_memory.h"
-#include "simulated_rig.h"
 
 namespace {
 

@@ -7,10 +7,10 @@
 #include <cstdio>
 
 #include "bench_stats.h"
-#include "live_plot.h"
-#include "run_store.h"
-#include "session.h"
-#include "simulated_rig.h"
+#include "devices/simulated_rig.h"
+#include "plots/live_plot.h"
+#include "session/session.h"
+#include "studio/run_store.h"
 
 namespace ps::bench {
 

@@ -12,13 +12,13 @@
 #include <ctime>
 
 #include "bench_stats.h"
+#include "devices/formats/presets.h"
 #include "experiment/runner.h"
-#include "live_plot.h"
-#include "overlay_plot.h"
-#include "plot_export.h"
-#include "presets.h"
+#include "plots/live_plot.h"
+#include "plots/overlay_plot.h"
+#include "plots/plot_export.h"
+#include "plots/trace_buffer.h"
 #include "synthetic_session.h"
-#include "trace_buffer.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include "emulator_process.h"
 #include "event_spin.h"
 #include "recording_rig.h"
-#include "session.h"
+#include "session/session.h"
 
 namespace {
 

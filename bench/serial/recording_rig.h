@@ -6,7 +6,7 @@
 #include <chrono>
 #include <vector>
 
-#include "serial_rig.h"
+#include "devices/serial_rig.h"
 
 namespace ps::bench {
 

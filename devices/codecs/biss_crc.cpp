@@ -1,4 +1,4 @@
-#include "codecs/biss_crc.h"
+#include "devices/codecs/biss_crc.h"
 
 namespace ps {
 

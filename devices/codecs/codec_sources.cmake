@@ -5,5 +5,5 @@ set(codec_sources
   ${CMAKE_CURRENT_LIST_DIR}/e201_codec.cpp ${CMAKE_CURRENT_LIST_DIR}/e201_codec.h
   ${CMAKE_CURRENT_LIST_DIR}/elmo_codec.cpp ${CMAKE_CURRENT_LIST_DIR}/elmo_codec.h
   ${CMAKE_CURRENT_LIST_DIR}/elmo_reply_parser.cpp ${CMAKE_CURRENT_LIST_DIR}/elmo_reply_parser.h)
-# Includes name the layer ("codecs/elmo_codec.h"): the include root is devices/.
-set(codec_include_dir ${CMAKE_CURRENT_LIST_DIR}/..)
+# Includes name the layer ("devices/codecs/elmo_codec.h"): the include root is the repository's.
+set(codec_include_dir ${CMAKE_CURRENT_LIST_DIR}/../..)

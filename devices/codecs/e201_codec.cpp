@@ -1,9 +1,9 @@
-#include "codecs/e201_codec.h"
+#include "devices/codecs/e201_codec.h"
 
 #include <cmath>
 #include <utility>
 
-#include "codecs/biss_crc.h"
+#include "devices/codecs/biss_crc.h"
 
 namespace ps {
 namespace {

@@ -1,4 +1,4 @@
-#include "codecs/elmo_codec.h"
+#include "devices/codecs/elmo_codec.h"
 
 #include <array>
 #include <charconv>

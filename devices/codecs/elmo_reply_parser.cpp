@@ -1,4 +1,4 @@
-#include "codecs/elmo_reply_parser.h"
+#include "devices/codecs/elmo_reply_parser.h"
 
 #include <utility>
 

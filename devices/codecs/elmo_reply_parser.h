@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "codecs/elmo_codec.h"
+#include "devices/codecs/elmo_codec.h"
 
 namespace ps {
 

@@ -5,14 +5,14 @@
 #include <QtTest>
 #include <cmath>
 
-#include "cli_options.h"
-#include "csv_log.h"
+#include "cli/cli_options.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/presets.h"
+#include "devices/simulated_rig.h"
 #include "experiment/live_loop.h"
 #include "experiment/runner.h"
 #include "model/encoder.h"
-#include "presets.h"
 #include "process_support.h"
-#include "simulated_rig.h"
 #include "test_support.h"
 
 namespace {

@@ -9,9 +9,9 @@
 
 #include "control/switching_pid.h"
 #include "control/switching_plus_pid.h"
+#include "devices/formats/presets.h"
 #include "experiment/paper_scenarios.h"
 #include "experiment/runner.h"
-#include "presets.h"
 #include "test_support.h"
 
 using namespace ps;

@@ -5,9 +5,9 @@
 #include <atomic>
 #include <cmath>
 
+#include "devices/formats/presets.h"
 #include "identification/identification.h"
 #include "identification/sweep_simulation.h"
-#include "presets.h"
 #include "test_support.h"
 
 using namespace ps;

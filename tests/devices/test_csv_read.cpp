@@ -3,10 +3,10 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "csv_log.h"
-#include "csv_read.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/csv_read.h"
+#include "devices/formats/presets.h"
 #include "experiment/paper_scenarios.h"
-#include "presets.h"
 #include "test_support.h"
 
 namespace {

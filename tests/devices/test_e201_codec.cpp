@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "codecs/biss_crc.h"
-#include "codecs/e201_codec.h"
+#include "devices/codecs/biss_crc.h"
+#include "devices/codecs/e201_codec.h"
 
 using namespace ps;
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "codecs/elmo_codec.h"
-#include "codecs/elmo_reply_parser.h"
+#include "devices/codecs/elmo_codec.h"
+#include "devices/codecs/elmo_reply_parser.h"
 
 using namespace ps;
 

@@ -19,8 +19,8 @@
 #include <optional>
 
 #include "codec_support.h"
-#include "codecs/e201_codec.h"
-#include "codecs/elmo_reply_parser.h"
+#include "devices/codecs/e201_codec.h"
+#include "devices/codecs/elmo_reply_parser.h"
 #include "emulator_support.h"
 #include "units.h"
 

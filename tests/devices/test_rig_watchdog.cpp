@@ -6,7 +6,7 @@
 #include <chrono>
 #include <thread>
 
-#include "rig_watchdog.h"
+#include "devices/rig_watchdog.h"
 
 using namespace ps;
 using namespace std::chrono_literals;

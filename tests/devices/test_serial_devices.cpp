@@ -14,12 +14,12 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "codecs/e201_codec.h"
-#include "codecs/elmo_codec.h"
-#include "e201_encoder.h"
-#include "elmo_drive.h"
+#include "devices/codecs/e201_codec.h"
+#include "devices/codecs/elmo_codec.h"
+#include "devices/e201_encoder.h"
+#include "devices/elmo_drive.h"
+#include "devices/serial_settings.h"
 #include "scripted_peer.h"
-#include "serial_settings.h"
 
 using namespace ps;
 using namespace ps::test;

@@ -19,11 +19,11 @@
 #include <vector>
 
 #include "codec_support.h"
-#include "codecs/e201_codec.h"
-#include "e201_encoder.h"
-#include "elmo_drive.h"
+#include "devices/codecs/e201_codec.h"
+#include "devices/e201_encoder.h"
+#include "devices/elmo_drive.h"
+#include "devices/serial_settings.h"
 #include "peer_scripts.h"
-#include "serial_settings.h"
 
 using namespace ps;
 using namespace ps::test;

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "codec_support.h"
+#include "devices/serial_rig.h"
 #include "emulator_support.h"
-#include "serial_rig.h"
 #include "test_support.h"
 #include "units.h"
 

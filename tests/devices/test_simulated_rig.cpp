@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "control/controller.h"
+#include "devices/formats/presets.h"
+#include "devices/simulated_rig.h"
 #include "experiment/runner.h"
-#include "presets.h"
-#include "simulated_rig.h"
 #include "test_support.h"
 
 namespace {

@@ -2,8 +2,8 @@
 // (docs/paper-reproduction.md has the full table and why some rows differ from the paper).
 #include <QtTest>
 
+#include "devices/formats/presets.h"
 #include "experiment/spread.h"
-#include "presets.h"
 
 using namespace ps;
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "serial_settings.h"
+#include "devices/serial_settings.h"
 
 namespace ps::test {
 

@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "byte_port.h"
+#include "devices/byte_port.h"
 #include "peer_scripts.h"
 
 namespace ps::test {

@@ -16,10 +16,10 @@
 #include <memory>
 
 #include "identification/identification.h"
-#include "identify_dialog.h"
-#include "identify_results_view.h"
-#include "main_window.h"
-#include "plant_panel.h"
+#include "studio/identify_dialog.h"
+#include "studio/identify_results_view.h"
+#include "studio/main_window.h"
+#include "studio/plant_panel.h"
 #include "test_support.h"
 #include "widget_support.h"
 

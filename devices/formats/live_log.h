@@ -7,7 +7,7 @@
 #include <QString>
 #include <chrono>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace ps {
 

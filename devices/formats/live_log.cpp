@@ -1,4 +1,4 @@
-#include "live_log.h"
+#include "devices/formats/live_log.h"
 
 namespace ps {
 

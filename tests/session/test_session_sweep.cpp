@@ -5,9 +5,9 @@
 #include <QtTest>
 #include <cmath>
 
-#include "presets.h"
-#include "session.h"
-#include "simulated_rig.h"
+#include "devices/formats/presets.h"
+#include "devices/simulated_rig.h"
+#include "session/session.h"
 
 namespace {
 

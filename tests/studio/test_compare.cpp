@@ -12,10 +12,10 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "compare_job.h"
-#include "compare_view.h"
-#include "presets.h"
-#include "run_store.h"
+#include "devices/formats/presets.h"
+#include "studio/compare_job.h"
+#include "studio/compare_view.h"
+#include "studio/run_store.h"
 #include "test_support.h"
 
 namespace {

@@ -21,16 +21,16 @@
 #include <memory>
 #include <set>
 
-#include "controller_panel.h"
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/identification_export.h"
 #include "identification/sweep_simulation.h"
-#include "identification_export.h"
-#include "identify_dialog.h"
-#include "identify_results_view.h"
-#include "identify_setup_form.h"
-#include "main_window.h"
-#include "plant_panel.h"
 #include "process_support.h"
+#include "studio/controller_panel.h"
+#include "studio/identify_dialog.h"
+#include "studio/identify_results_view.h"
+#include "studio/identify_setup_form.h"
+#include "studio/main_window.h"
+#include "studio/plant_panel.h"
 #include "test_support.h"
 #include "widget_support.h"
 

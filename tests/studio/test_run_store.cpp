@@ -6,10 +6,10 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "csv_read.h"
-#include "presets.h"
-#include "run_list_panel.h"
-#include "run_store.h"
+#include "devices/formats/csv_read.h"
+#include "devices/formats/presets.h"
+#include "studio/run_list_panel.h"
+#include "studio/run_store.h"
 #include "test_support.h"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "identification_export.h"
+#include "devices/formats/identification_export.h"
 
 #include <QDateTime>
 #include <QDir>
@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace ps {
 

@@ -10,7 +10,7 @@
 
 #include <sys/stat.h>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 namespace {
 

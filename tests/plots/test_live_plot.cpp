@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "live_plot.h"
+#include "plots/live_plot.h"
 #include "test_support.h"
 #include "units.h"
 

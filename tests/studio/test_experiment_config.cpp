@@ -5,7 +5,7 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
-#include "experiment_config.h"
+#include "studio/experiment_config.h"
 #include "test_support.h"
 
 namespace {

@@ -17,12 +17,12 @@
 #include <cmath>
 #include <memory>
 
-#include "device_panel.h"
 #include "emulator_support.h"
-#include "identify_dialog.h"
-#include "main_window.h"
-#include "motion_panel.h"
-#include "number_field.h"
+#include "studio/device_panel.h"
+#include "studio/identify_dialog.h"
+#include "studio/main_window.h"
+#include "studio/motion_panel.h"
+#include "studio/number_field.h"
 #include "test_support.h"
 #include "units.h"
 #include "widget_support.h"

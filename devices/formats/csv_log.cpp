@@ -1,4 +1,4 @@
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 
 #include <QFileInfo>
 #include <QLocale>

@@ -1,11 +1,11 @@
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 
-#include "json_reader.h"
+#include "devices/formats/json_reader.h"
 
 namespace ps {
 

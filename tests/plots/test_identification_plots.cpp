@@ -11,12 +11,12 @@
 #include <cmath>
 #include <set>
 
-#include "friction_plot.h"
+#include "devices/formats/presets.h"
 #include "identification/identification.h"
 #include "identification/sweep_simulation.h"
-#include "plot_export.h"
-#include "presets.h"
-#include "spectrum_plot.h"
+#include "plots/friction_plot.h"
+#include "plots/plot_export.h"
+#include "plots/spectrum_plot.h"
 #include "test_support.h"
 
 namespace {

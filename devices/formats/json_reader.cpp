@@ -1,4 +1,4 @@
-#include "json_reader.h"
+#include "devices/formats/json_reader.h"
 
 #include <cmath>
 

@@ -11,12 +11,12 @@
 #include <QSpinBox>
 #include <QtTest>
 
-#include "cli_options.h"
-#include "controller_panel.h"
-#include "motion_panel.h"
-#include "number_field.h"
-#include "plant_panel.h"
-#include "studio_options.h"
+#include "cli/cli_options.h"
+#include "studio/controller_panel.h"
+#include "studio/motion_panel.h"
+#include "studio/number_field.h"
+#include "studio/plant_panel.h"
+#include "studio/studio_options.h"
 #include "test_support.h"
 #include "widget_support.h"
 

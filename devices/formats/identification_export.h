@@ -17,10 +17,10 @@
 #include <span>
 #include <string>
 
+#include "devices/serial_settings.h"
 #include "identification/identification.h"
 #include "model/encoder.h"
 #include "model/plant.h"
-#include "serial_settings.h"
 #include "units.h"
 
 namespace ps {

@@ -13,7 +13,7 @@
 #include <optional>
 #include <vector>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
 #include "experiment/runner.h"
 
 namespace ps {

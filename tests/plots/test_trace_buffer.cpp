@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "plots/trace_buffer.h"
 #include "test_support.h"
-#include "trace_buffer.h"
 
 using ps::TraceBucket;
 using ps::TraceBuffer;

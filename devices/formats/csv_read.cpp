@@ -1,4 +1,4 @@
-#include "csv_read.h"
+#include "devices/formats/csv_read.h"
 
 #include <QFile>
 #include <QHash>

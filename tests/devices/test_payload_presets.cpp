@@ -11,7 +11,7 @@
 #include <vector>
 #include "test_support.h"
 
-#include "presets.h"
+#include "devices/formats/presets.h"
 
 using namespace ps;
 

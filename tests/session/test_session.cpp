@@ -5,11 +5,11 @@
 #include <QtTest>
 #include <cmath>
 
-#include "csv_log.h"
+#include "devices/formats/csv_log.h"
+#include "devices/formats/presets.h"
+#include "devices/simulated_rig.h"
 #include "model/encoder.h"
-#include "presets.h"
-#include "session.h"
-#include "simulated_rig.h"
+#include "session/session.h"
 #include "test_support.h"
 
 namespace {

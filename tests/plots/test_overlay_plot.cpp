@@ -5,8 +5,8 @@
 #include <QtTest>
 #include <set>
 
-#include "overlay_plot.h"
-#include "run_plot.h"
+#include "plots/overlay_plot.h"
+#include "plots/run_plot.h"
 #include "test_support.h"
 #include "units.h"
 

@@ -9,8 +9,8 @@
 #include <QtTest>
 #include <cmath>
 
-#include "plot_export.h"
-#include "run_plot.h"
+#include "plots/plot_export.h"
+#include "plots/run_plot.h"
 #include "test_support.h"
 
 namespace {
