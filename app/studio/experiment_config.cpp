@@ -169,19 +169,15 @@ QByteArray experimentConfigToJson(const SessionSettings& settings) {
       {"controller", controller},
       {"plant", plant},
       {"encoder", encoder},
-      {"payload_nm", s.payloadNm},
-      {"compensation_a", s.compensationA},
-      {"initial", QJsonObject{{"theta0_deg", s.theta0Deg},
-                              {"omega0_deg_s", s.omega0DegS},
-                              {"phi0_a", s.phi0A ? QJsonValue(*s.phi0A) : QJsonValue()}}},
-      {"setpoint_deg", s.setpointDeg},
-      {"duration_s", s.durationS},
+      {"initial",
+       fieldsJson(s, kInitialFields, {{"phi0_a", s.phi0A ? QJsonValue(*s.phi0A) : QJsonValue()}})},
       {"seed", seed},
       {"limits",
        QJsonObject{{"min_deg", settings.limits.minDeg}, {"max_deg", settings.limits.maxDeg}}},
       {"run_duration_s", settings.runDurationS},
       {"pacing", pacingName(settings.pacing)},
       {"busy_wait_ms", settings.busyWaitMs}};
+  root = fieldsJson(s, kScenarioFields, root);
   return QJsonDocument(root).toJson(QJsonDocument::Indented);
 }
 
@@ -222,16 +218,12 @@ ExperimentConfigResult experimentConfigFromJson(const QByteArray& json) {
   sc.controller = readController(r, root);
   readPlant(r, root, &sc);
   readEncoder(r, root, &sc.encoder);
-  sc.payloadNm = r.number(root, "payload_nm", {});
-  sc.compensationA = r.number(root, "compensation_a", {});
+  readFields(r, root, {}, kScenarioFields, &sc);
   const QJsonObject initial =
       r.child(root, "initial", {}, {"theta0_deg", "omega0_deg_s", "phi0_a"});
-  sc.theta0Deg = r.number(initial, "theta0_deg", QStringLiteral("initial"));
-  sc.omega0DegS = r.number(initial, "omega0_deg_s", QStringLiteral("initial"));
+  readFields(r, initial, QStringLiteral("initial"), kInitialFields, &sc);
   if (!initial.value(QStringLiteral("phi0_a")).isNull())
     sc.phi0A = r.number(initial, "phi0_a", QStringLiteral("initial"));
-  sc.setpointDeg = r.number(root, "setpoint_deg", {});
-  sc.durationS = r.number(root, "duration_s", {});
   sc.seed = readSeed(r, root);
   const QJsonObject limits = r.child(root, "limits", {}, {"min_deg", "max_deg"});
   s.limits.minDeg = r.number(limits, "min_deg", QStringLiteral("limits"));

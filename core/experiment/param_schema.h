@@ -13,6 +13,7 @@
 #include "control/controller.h"
 #include "control/pid.h"
 #include "control/reset_pid.h"
+#include "experiment/scenario.h"
 #include "model/encoder.h"
 #include "model/friction.h"
 #include "model/plant.h"
@@ -147,6 +148,25 @@ inline constexpr std::array<ParamField<ResetParams>, 2> kResetFields{{
 inline constexpr std::array<ParamField<PidOptions>, 2> kPidOptionFields{{
     {"anti_windup", "anti-windup", "", &PidOptions::antiWindup},
     {"current_limit_a", "current limit", "A", &PidOptions::currentLimitA},
+}};
+
+// The scenario's own scalars (the JSON root of an experiment configuration); the initial state
+// (below) sits in its "initial" object there. φ0 (optional) and the seed (64 bits) have
+// formats of their own.
+inline constexpr std::array<ParamField<Scenario>, 4> kScenarioFields{{
+    {"payload_nm", "payload", "Nm", &Scenario::payloadNm, {0.0, 10000.0, true}},
+    {"compensation_a",
+     "gravity compensation",
+     "A",
+     &Scenario::compensationA,
+     {0.0, kCurrentLimitA}},
+    {"setpoint_deg", "setpoint θ_d", "deg", &Scenario::setpointDeg, {-90.0, 90.0}},
+    {"duration_s", "duration", "s", &Scenario::durationS, {0.0, 1e6, true}},
+}};
+
+inline constexpr std::array<ParamField<Scenario>, 2> kInitialFields{{
+    {"theta0_deg", "initial θ₀", "deg", &Scenario::theta0Deg, {-90.0, 90.0}},
+    {"omega0_deg_s", "initial ω₀", "deg/s", &Scenario::omega0DegS},
 }};
 
 }  // namespace ps

@@ -65,18 +65,14 @@ void addController(HeaderBuilder& h, const ControllerSpec& c) {
 void addPlant(HeaderBuilder& h, const Scenario& s) {
   const PlantParams& p = s.plant;
   h.add("plant_preset", text(s.plantPreset));
-  h.add("payload_nm", s.payloadNm);
   h.add(plantCsvHeader(p, s.encoder));
   h.add("encoder_count_deg", kCountDeg);
 }
 
 void addRun(HeaderBuilder& h, const Scenario& s) {
-  h.add("compensation_a", s.compensationA);
-  h.add("theta0_deg", s.theta0Deg);
-  h.add("omega0_deg_s", s.omega0DegS);
+  h.add("", s, kScenarioFields);
+  h.add("", s, kInitialFields);
   h.add("phi0_a", s.phi0A ? csvNumber(*s.phi0A) : QStringLiteral("default"));
-  h.add("setpoint_deg", s.setpointDeg);
-  h.add("duration_s", s.durationS);
   h.add("seed", QString::number(s.seed));
   h.add("sample_time_s", kSampleTimeS);
 }

@@ -165,7 +165,6 @@ void applyPlant(HeaderApplier& h, Scenario* s) {
     s->plantPreset = v.toStdString();
     return !v.isEmpty();
   });
-  h.value("payload_nm", &s->payloadNm);
   h.values("", kPlantLoadFields, &p);
   h.values("", kPlantFields, &p);
   h.values(kFrictionPrefix, kFrictionFields, &p.friction);
@@ -175,9 +174,8 @@ void applyPlant(HeaderApplier& h, Scenario* s) {
 }
 
 void applyRun(HeaderApplier& h, Scenario* s) {
-  h.value("compensation_a", &s->compensationA);
-  h.value("theta0_deg", &s->theta0Deg);
-  h.value("omega0_deg_s", &s->omega0DegS);
+  h.values("", kScenarioFields, s);
+  h.values("", kInitialFields, s);
   h.custom("phi0_a", QStringLiteral("default or a finite number"), [&](const QString& v) {
     if (v == QLatin1String("default")) {
       s->phi0A.reset();
@@ -188,8 +186,6 @@ void applyRun(HeaderApplier& h, Scenario* s) {
     if (ok && std::isfinite(phi)) s->phi0A = phi;
     return ok && std::isfinite(phi);
   });
-  h.value("setpoint_deg", &s->setpointDeg);
-  h.value("duration_s", &s->durationS);
   h.custom("seed", QStringLiteral("a non-negative integer"), [&](const QString& v) {
     bool ok = false;
     s->seed = v.toULongLong(&ok);
