@@ -23,6 +23,7 @@ add_library(positioner_core STATIC
   experiment/rates.h experiment/rates.cpp
   experiment/sample.h
   experiment/spread.h experiment/spread.cpp
+  experiment/study.h experiment/study.cpp
   identification/student_t.h identification/student_t.cpp
   identification/friction_fit.h identification/friction_fit.cpp
   identification/fit_least_squares.h identification/fit_least_squares.cpp

@@ -93,14 +93,25 @@ std::vector<SpreadCaseRuns> runSpreadCases(const std::vector<Scenario>& cases,
         s.seed = options.firstSeed + static_cast<std::uint64_t>(k);
         all.push_back(s);
       }
-  const std::vector<RunResult> results = runScenarios(all, {false, nullptr}, options.threads);
+  std::vector<char> finished(all.size(), 1);
+  int done = 0;
+  const auto onDone = [&](int index) {
+    // A run cut short by the cancel flag is not a run of the spread.
+    if (options.cancel && options.cancel->load()) {
+      finished[static_cast<std::size_t>(index)] = 0;
+      return;
+    }
+    if (options.onProgress) options.onProgress(++done, static_cast<int>(all.size()));
+  };
+  const std::vector<RunResult> results =
+      runScenarios(all, {false, options.cancel}, options.threads, onDone);
   std::vector<SpreadCaseRuns> out;
   const std::size_t perCase = starts.size() * static_cast<std::size_t>(options.seeds);
   for (std::size_t c = 0; c < cases.size(); ++c) {
     SpreadCaseRuns caseRuns;
     caseRuns.scenario = cases[c];
     for (std::size_t k = c * perCase; k < (c + 1) * perCase; ++k)
-      caseRuns.runs.push_back({all[k].theta0Deg, all[k].seed, results[k].metrics});
+      if (finished[k]) caseRuns.runs.push_back({all[k].theta0Deg, all[k].seed, results[k].metrics});
     out.push_back(std::move(caseRuns));
   }
   return out;

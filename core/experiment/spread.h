@@ -1,6 +1,8 @@
 #pragma once
 // Judges a paper scenario over a spread of starts and seeds instead of one run: each case of a
 // figure (controller, tuning, payload) is run from every start with every seed.
+#include <atomic>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,12 +66,16 @@ struct SpreadOptions {
   std::uint64_t firstSeed = 1;
   std::vector<double> startsDeg;  // empty: spreadStartsDeg(), or the far starts for fig11
   unsigned threads = 0;           // 0: all cores
+  // Once set, the runs under way stop and the rest do not start; only finished runs are kept.
+  const std::atomic<bool>* cancel = nullptr;
+  // Runs finished so far and in all, called from the worker threads one at a time.
+  std::function<void(int done, int total)> onProgress;
 };
 
 [[nodiscard]] std::vector<double> farSpreadStartsDeg();
 
 // Every case's runs, from every start with every seed (options.startsDeg must not be empty),
-// in the cases' order.
+// in the cases' order; the same options give the same runs whatever the thread count.
 struct SpreadCaseRuns {
   Scenario scenario;  // the case (its θ0 and seed are the first run's)
   std::vector<SpreadRun> runs;
