@@ -8,6 +8,7 @@
 #include "cli/cli_options.h"
 #include "cli/cli_report.h"
 #include "cli/cli_serial_run.h"
+#include "cli/cli_study.h"
 #include "devices/formats/csv_log.h"
 #include "devices/formats/presets.h"
 
@@ -58,6 +59,8 @@ int runCli(const QStringList& arguments, QTextStream& out, QTextStream& err) {
   }
   if (arguments.size() > 1 && arguments[1] == QLatin1String("identify"))
     return runIdentify(arguments, presets.catalog, out, err);
+  if (arguments.size() > 1 && arguments[1] == QLatin1String("study"))
+    return runStudyCommand(arguments, presets.catalog, out, err);
   ParseOutcome parsed = parseCommandLine(arguments, presets.catalog);
   if (!parsed.request) {
     out << parsed.out;

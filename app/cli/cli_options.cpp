@@ -62,6 +62,9 @@ constexpr char kGeneralHelp[] =
     "  run       Run one scenario: positioner-cli run --controller switching [--json]\n"
     "            (on the real rig: --rig serial --drive-port PATH --encoder-port PATH)\n"
     "  compare   Run a paper experiment: positioner-cli compare --scenario fig8 [--json]\n"
+    "  study     Outcome rates over many runs: positioner-cli study --plan FILE [--json]\n"
+    "            (or --controllers switching,pid --payloads 411.85,200 --starts -0.05:0.05:16\n"
+    "            --seeds 1..3 --duration 150; docs/studies.md)\n"
     "  identify  Identify gravity and friction (Section IV-A): positioner-cli identify [--json]\n"
     "\n"
     "Options:\n"
@@ -139,11 +142,13 @@ ParseOutcome parseCommandLine(const QStringList& arguments, const PresetCatalog&
     return o;
   }
   const QString command = positional.first();
-  if (command == QLatin1String("identify"))
-    return refused(QStringLiteral("identify comes first: positioner-cli identify [options]"));
+  for (const char* dispatched : {"identify", "study"})
+    if (command == QLatin1String(dispatched))
+      return refused(command + QStringLiteral(" comes first: positioner-cli ") + command +
+                     QStringLiteral(" [options]"));
   if (command != QLatin1String("run") && command != QLatin1String("compare"))
     return refused(QStringLiteral("unknown command '") + command +
-                   QStringLiteral("' (expected run, compare or identify)"));
+                   QStringLiteral("' (expected run, compare, study or identify)"));
 
   // Second pass: the command's own options only.
   const bool run = command == QLatin1String("run");

@@ -8,7 +8,8 @@
 //       [--rig sim|serial --drive-port PATH --encoder-port PATH] (cli_serial_options.h)
 //   positioner-cli compare --scenario fig8|fig9|fig10|fig11 [--seed N] [--duration S]
 //       [--theta0 DEG] [--plant P] [--csv-dir DIR] [--json]
-//   positioner-cli identify … is parsed by cli_identify.h (runCli dispatches it first).
+//   positioner-cli identify … is parsed by cli_identify.h and positioner-cli study … by
+//   cli_study.h (runCli dispatches both first).
 #include <QString>
 #include <QStringList>
 #include <optional>
