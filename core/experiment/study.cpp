@@ -11,7 +11,7 @@ namespace {
 
 // The largest seed a plan file holds exactly: 2^53 − 1.
 constexpr std::uint64_t kMaxPlanSeed = (std::uint64_t{1} << 53) - 1;
-constexpr double kMaxAngleDeg = 90.0;
+constexpr double kMaxAngleDeg = kInitialFields[0].range.max;  // θ0
 
 std::string indexed(const char* key, std::size_t i) {
   return std::string(key) + "[" + std::to_string(i) + "]";
@@ -54,8 +54,6 @@ void setGain(PidGains& gains, std::size_t gain, double value) {
 StudyCell makeCell(const StudyPlan& plan, std::size_t c, std::size_t p,
                    std::optional<std::array<double, 2>> gridValues) {
   StudyCell cell;
-  cell.controllerIndex = c;
-  cell.payloadIndex = p;
   cell.gridValues = gridValues;
   cell.controller = plan.controllers[c];
   cell.payloadNm = plan.payloadsNm[p];
@@ -97,18 +95,6 @@ std::vector<double> StudyPlan::resolvedStartsDeg() const {
   for (int k = 0; k < startRange->count; ++k) starts.push_back(startRange->fromDeg + k * step);
   starts.back() = startRange->toDeg;
   return starts;
-}
-
-std::size_t StudyPlan::cellCount() const {
-  const std::size_t gridPoints =
-      grid ? grid->rows.values.size() * grid->columns.values.size() : std::size_t{1};
-  return controllers.size() * payloadsNm.size() * gridPoints;
-}
-
-std::size_t StudyPlan::runCount() const {
-  const std::size_t starts =
-      startRange ? static_cast<std::size_t>(startRange->count) : startsDeg.size();
-  return cellCount() * starts * static_cast<std::size_t>(lastSeed - firstSeed + 1);
 }
 
 std::optional<PlanProblem> validatePlan(const StudyPlan& plan) {

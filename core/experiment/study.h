@@ -50,8 +50,6 @@ struct StudyPlan {
   std::optional<GainGrid> grid;
 
   [[nodiscard]] std::vector<double> resolvedStartsDeg() const;
-  [[nodiscard]] std::size_t cellCount() const;
-  [[nodiscard]] std::size_t runCount() const;  // over all cells, allowed or not
 };
 
 // What is wrong with a plan: the plan file's key path ("starts.count", "controllers[1]") and why.
@@ -62,8 +60,6 @@ struct PlanProblem {
 [[nodiscard]] std::optional<PlanProblem> validatePlan(const StudyPlan& plan);
 
 struct StudyCell {
-  std::size_t controllerIndex = 0;
-  std::size_t payloadIndex = 0;
   std::optional<std::array<double, 2>> gridValues;  // the rows' and the columns' gain
   ControllerSpec controller;                        // with the grid's gains
   double payloadNm = kNominalPayloadNm;

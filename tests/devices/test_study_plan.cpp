@@ -56,8 +56,8 @@ class StudyPlanFiles : public QObject {
     QCOMPARE(plan.startRange->count, 16);
     QCOMPARE(plan.lastSeed, std::uint64_t{3});
     QCOMPARE(plan.grid->columns.gain, std::size_t{2});
-    QCOMPARE(plan.cellCount(), std::size_t{3 * 2 * 6});
-    QCOMPARE(plan.runCount(), std::size_t{36 * 16 * 3});
+    QCOMPARE(plan.resolvedStartsDeg().size(), std::size_t{16});
+    QCOMPARE(plan.grid->rows.values, (std::vector<double>{20.0, 25.0}));
   }
 
   void roundTrips() {
