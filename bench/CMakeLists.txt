@@ -31,3 +31,7 @@ endforeach()
 add_executable(positioner-plus-eval ${CMAKE_CURRENT_SOURCE_DIR}/plus/plus_eval.cpp)
 target_link_libraries(positioner-plus-eval PRIVATE positioner_core positioner_warnings)
 set_target_properties(positioner-plus-eval PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+# A 1000-run study's wall time (docs/performance.md, "Studies").
+qt_add_executable(positioner-study-bench ${CMAKE_CURRENT_SOURCE_DIR}/study/study_bench.cpp)
+target_link_libraries(positioner-study-bench PRIVATE positioner_devices positioner_warnings)
