@@ -1,4 +1,5 @@
 #include "cli/cli_app.h"
+#include "cli/cli_output.h"
 
 #include <QDir>
 #include <QFileInfo>
@@ -16,11 +17,6 @@ namespace ps::cli {
 
 namespace {
 
-void printError(QTextStream& err, const QString& why) {
-  err << "positioner-cli: " << why << '\n';
-  err.flush();
-}
-
 // The command line as a shell would take it, for the CSV header.
 QString commandText(const QStringList& arguments) {
   QStringList words{QStringLiteral("positioner-cli")};
@@ -36,13 +32,7 @@ QString commandText(const QStringList& arguments) {
 // Creates the log folder and opens (then discards) every log file's temporary file, so a bad
 // path is refused before anything runs.
 QString prepareOutputs(const Request& request) {
-  if (!request.csvDir.isEmpty()) {
-    const QFileInfo dir(request.csvDir);
-    if (dir.exists() && !dir.isDir())
-      return QStringLiteral("--csv-dir ") + request.csvDir + QStringLiteral(" is not a folder");
-    if (!QDir().mkpath(request.csvDir))
-      return QStringLiteral("cannot create the folder ") + request.csvDir;
-  }
+  if (QString why = prepareCsvDir(request.csvDir); !why.isEmpty()) return why;
   for (const Job& job : request.jobs)
     if (!job.csvPath.isEmpty())
       if (QString why = checkWritable(job.csvPath); !why.isEmpty()) return why;

@@ -1,4 +1,5 @@
 #include "cli/cli_identify.h"
+#include "cli/cli_output.h"
 
 #include <QCommandLineParser>
 #include <QDir>
@@ -150,21 +151,12 @@ std::optional<IdentifyRequest> buildRequest(const QCommandLineParser& parser,
 }
 
 // Creates the folder and checks every file the run will write, so a bad path is refused first.
-QString prepareCsvDir(const IdentifyRequest& q) {
+QString prepareOutputs(const IdentifyRequest& q) {
   if (q.csvDir.isEmpty()) return {};
-  const QFileInfo dir(q.csvDir);
-  if (dir.exists() && !dir.isDir())
-    return QStringLiteral("--csv-dir ") + q.csvDir + QStringLiteral(" is not a folder");
-  if (!QDir().mkpath(q.csvDir)) return QStringLiteral("cannot create the folder ") + q.csvDir;
+  if (QString why = prepareCsvDir(q.csvDir); !why.isEmpty()) return why;
   for (const QString& path : identifyCsvPaths(q))
     if (QString why = checkWritable(path); !why.isEmpty()) return why;
   return {};
-}
-
-int refuse(QTextStream& err, const QString& why, int code) {
-  err << "positioner-cli: " << why << '\n';
-  err.flush();
-  return code;
 }
 
 }  // namespace
@@ -198,7 +190,7 @@ int runIdentify(const QStringList& arguments, const PresetCatalog& catalog, QTex
   std::optional<IdentifyRequest> request = buildRequest(parser, catalog, &why);
   if (!request) return refuse(err, why, kExitUsage);
   request->setup.command = commandLine(arguments);
-  if (QString problem = prepareCsvDir(*request); !problem.isEmpty())
+  if (QString problem = prepareOutputs(*request); !problem.isEmpty())
     return refuse(err, problem, kExitUsage);
 
   std::vector<SweepPoint> points;

@@ -1,4 +1,5 @@
 #include "cli/cli_serial_run.h"
+#include "cli/cli_output.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -47,11 +48,6 @@ QByteArray serialJson(const Job& job, const Metrics& metrics) {
   root["rig"] = QStringLiteral("serial");
   root["runs"] = QJsonArray{run};
   return QJsonDocument(root).toJson(QJsonDocument::Indented);
-}
-
-void printError(QTextStream& err, const QString& why) {
-  err << "positioner-cli: " << why << '\n';
-  err.flush();
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "cli/cli_study.h"
+#include "cli/cli_output.h"
 
 #include <unistd.h>
 
@@ -142,27 +143,13 @@ QString readPlan(OptionReader& r, StudyPlan* plan) {
   return {};
 }
 
-QString prepareCsvDir(const QString& dir) {
-  if (dir.isEmpty()) return {};
-  if (const QFileInfo info(dir); info.exists() && !info.isDir())
-    return QStringLiteral("--csv-dir ") + dir + QStringLiteral(" is not a folder");
-  if (!QDir().mkpath(dir)) return QStringLiteral("cannot create the folder ") + dir;
-  return {};
-}
-
-int fail(QTextStream& err, const QString& why, int code) {
-  err << "positioner-cli: " << why << '\n';
-  err.flush();
-  return code;
-}
-
 }  // namespace
 
 int runStudyCommand(const QStringList& arguments, const PresetCatalog& catalog, QTextStream& out,
                     QTextStream& err) {
   QCommandLineParser parser;
   addStudyOptions(parser);
-  if (!parser.parse(arguments)) return fail(err, parser.errorText(), kExitUsage);
+  if (!parser.parse(arguments)) return refuse(err, parser.errorText(), kExitUsage);
   if (parser.isSet(QStringLiteral("help"))) {
     out << QStringLiteral("Usage: positioner-cli study [options]")
         << parser.helpText().mid(parser.helpText().indexOf(QLatin1Char('\n')));
@@ -170,18 +157,18 @@ int runStudyCommand(const QStringList& arguments, const PresetCatalog& catalog, 
     return kExitOk;
   }
   if (parser.positionalArguments().size() > 1)
-    return fail(err,
-                QStringLiteral("unexpected argument '") + parser.positionalArguments()[1] + '\'',
-                kExitUsage);
+    return refuse(err,
+                  QStringLiteral("unexpected argument '") + parser.positionalArguments()[1] + '\'',
+                  kExitUsage);
   OptionReader r(parser, catalog);
   StudyPlan plan;
-  if (QString why = readPlan(r, &plan); !why.isEmpty()) return fail(err, why, kExitUsage);
+  if (QString why = readPlan(r, &plan); !why.isEmpty()) return refuse(err, why, kExitUsage);
   int threads = 0;
   r.integer("threads", 1, &threads);
   QString csvDir;
   r.path("csv-dir", &csvDir);
-  if (!r.ok()) return fail(err, r.error(), kExitUsage);
-  if (QString why = prepareCsvDir(csvDir); !why.isEmpty()) return fail(err, why, kExitUsage);
+  if (!r.ok()) return refuse(err, r.error(), kExitUsage);
+  if (QString why = prepareCsvDir(csvDir); !why.isEmpty()) return refuse(err, why, kExitUsage);
 
   StudyOptions options;
   options.threads = static_cast<unsigned>(threads);
@@ -198,7 +185,7 @@ int runStudyCommand(const QStringList& arguments, const PresetCatalog& catalog, 
   const StudyResult result = runStudy(plan, catalog.paperSetup(plan.plantPreset), options);
   if (!csvDir.isEmpty())
     if (QString why = writeStudyCsvs(csvDir, result); !why.isEmpty())
-      return fail(err, why, kExitFailure);
+      return refuse(err, why, kExitFailure);
   if (parser.isSet(QStringLiteral("json")))
     out << QString::fromUtf8(studyJson(plan, result));
   else
