@@ -22,6 +22,9 @@ struct RigFault {
   std::string device;
   std::string kind;
   std::string message;
+  // For a silence (no_reply, partial, watchdog, timeout): the longest stall of the host's own
+  // CPUs in the 150 ms before it (host_stall_monitor.h), 0 when none or for other kinds.
+  double hostStallMs = 0.0;
 };
 
 }  // namespace ps

@@ -17,6 +17,15 @@ namespace {
 
 using Ms = std::chrono::duration<double, std::milli>;
 
+// A silence fault looks back this far for a stall of the host (longer than the widest bound,
+// 9 periods, plus a stall) and names one of at least kNamedStallMs: two periods.
+constexpr auto kStallLookback = std::chrono::milliseconds(150);
+constexpr double kNamedStallMs = 20.0;
+
+bool isSilence(const std::string& kind) {
+  return kind == "no_reply" || kind == "partial" || kind == "watchdog" || kind == "timeout";
+}
+
 std::string fixed(double value, int decimals) {
   char text[32];
   const auto end =
@@ -93,6 +102,7 @@ std::string SerialRig::name() const {
 std::string SerialRig::connect() {
   if (m_state != RigState::kDisconnected) disconnect();
   if (std::string why = m_settings.validate(); !why.empty()) return why;
+  if (!m_hostStalls) m_hostStalls = std::make_unique<HostStallMonitor>();
   if (std::string why = m_drive.open(); !why.empty()) return why;
   if (std::string why = m_encoder.open(); !why.empty()) {
     m_drive.close();
@@ -128,6 +138,7 @@ void SerialRig::disconnect() {
   if (m_state == RigState::kEnabled) m_drive.safeStop();
   m_drive.close();
   m_encoder.close();
+  m_hostStalls.reset();
   m_state = RigState::kDisconnected;
   m_faultText.clear();
   resetMeasurement();
@@ -188,6 +199,15 @@ void SerialRig::latchFault(std::string device, std::string kind, std::string tex
       device = "drive";
       kind = "timeout";
     }
+  }
+  m_faultHostStallMs = 0.0;
+  if (m_hostStalls && isSilence(kind)) {
+    const auto now = HostStallMonitor::Clock::now();
+    m_faultHostStallMs = m_hostStalls->longestStallMsIn(now - kStallLookback, now);
+    if (m_faultHostStallMs >= kNamedStallMs)
+      text += "; just before, this PC's own CPU stopped for " +
+              std::to_string(std::lround(m_faultHostStallMs)) +
+              " ms (host-stall monitor): the silence may be the PC's, not the device's";
   }
   m_state = RigState::kFaulted;
   m_faultText = std::move(text);
@@ -395,7 +415,7 @@ std::string SerialRig::clearFault() {
 
 std::optional<RigFault> SerialRig::fault() const {
   if (m_state != RigState::kFaulted) return std::nullopt;
-  return RigFault{m_faultDevice, m_faultKind, m_faultText};
+  return RigFault{m_faultDevice, m_faultKind, m_faultText, m_faultHostStallMs};
 }
 
 std::vector<std::pair<std::string, std::string>> SerialRig::logHeader() const {

@@ -16,6 +16,7 @@
 
 #include "devices/e201_encoder.h"
 #include "devices/elmo_drive.h"
+#include "devices/host_stall_monitor.h"
 #include "devices/rig.h"
 #include "devices/rig_watchdog.h"
 #include "devices/serial_settings.h"
@@ -99,6 +100,10 @@ class SerialRig : public Rig {
   std::string m_faultText;
   std::string m_faultDevice;  // "drive", "encoder", "loop"
   std::string m_faultKind;    // rig_fault.h
+  double m_faultHostStallMs = 0.0;
+  // While connected: tells a silence that follows a stall of the host's own CPUs (a fault all
+  // the same) from one that does not (docs/serial-rig.md, "Host stalls").
+  std::unique_ptr<HostStallMonitor> m_hostStalls;
 
   // Measurement: the last good frame, and the run of bad polls since.
   EncoderPoll m_lastPoll;

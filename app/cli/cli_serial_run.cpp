@@ -41,7 +41,7 @@ Outcome runMove(const SerialSettings& serial, const SessionSettings& settings) {
   return o;
 }
 
-// {"device", "kind", "message", "t_s"} of what ended the run, or null.
+// {"device", "kind", "message", "t_s", "host_stall_ms"} of what ended the run, or null.
 QJsonValue faultJson(const std::optional<RunFault>& fault) {
   if (!fault) return QJsonValue::Null;
   QJsonObject f;
@@ -49,6 +49,7 @@ QJsonValue faultJson(const std::optional<RunFault>& fault) {
   f["kind"] = fault->kind;
   f["message"] = fault->message;
   f["t_s"] = fault->tS;
+  f["host_stall_ms"] = fault->hostStallMs;
   return f;
 }
 

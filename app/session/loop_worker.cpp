@@ -210,10 +210,11 @@ void LoopWorker::watchRigState() {
       state == RigState::kFaulted ? QString::fromStdString(m_rig->faultText()) : QString();
   if (state == RigState::kFaulted) {
     const std::optional<RigFault> fault = m_rig->fault();
-    finishRun(QStringLiteral("fault: ") + m_faultText,
-              fault ? RunFault{QString::fromStdString(fault->device),
-                               QString::fromStdString(fault->kind), m_faultText, 0.0}
-                    : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0});
+    finishRun(
+        QStringLiteral("fault: ") + m_faultText,
+        fault ? RunFault{QString::fromStdString(fault->device), QString::fromStdString(fault->kind),
+                         m_faultText, 0.0, fault->hostStallMs}
+              : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0});
     halt(QStringLiteral("fault: ") + m_faultText);
     m_rig->disable();
     say("error", QStringLiteral("rig fault: ") + m_faultText);

@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
   parser.addOption({QStringLiteral("faults"),
                     QStringLiteral("Instead: each injected fault's time to the latched fault and "
                                    "to the motor off.")});
+  parser.addOption({QStringLiteral("host-stalls"),
+                    QStringLiteral("Instead: the CPU stalls a SCHED_FIFO 99 thread per CPU sees "
+                                   "over S seconds."),
+                    QStringLiteral("S")});
   parser.addOption({QStringLiteral("load"),
                     QStringLiteral("With --soak-minutes or --faults: busy threads beside (default "
                                    "2, both cores)."),
@@ -53,6 +57,9 @@ int main(int argc, char** argv) {
         std::clamp(parser.value(QStringLiteral("soak-minutes")).toDouble(), 0.1, 600.0), load,
         parser.isSet(QStringLiteral("loosest")));
   if (parser.isSet(QStringLiteral("faults"))) return ps::bench::runFaultLatencies(load);
+  if (parser.isSet(QStringLiteral("host-stalls")))
+    return ps::bench::runHostStalls(
+        std::clamp(parser.value(QStringLiteral("host-stalls")).toDouble(), 1.0, 36000.0), load);
   const int periods = std::max(200, parser.value(QStringLiteral("periods")).toInt());
 
   ps::bench::EmulatorProcess emulator;

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "devices/host_stall_monitor.h"
 #include "devices/serial_rig.h"
 #include "emulator_process.h"
 #include "event_spin.h"
@@ -96,6 +97,7 @@ double loadAverage() {
 
 int runSoak(double minutes, int loadThreads, bool loosest) {
   const CpuLoad load(loadThreads);
+  const HostStallMonitor stalls;
   std::unique_ptr<Rig> rig = startRig(loosest);
   if (!rig->error.isEmpty()) {
     std::fprintf(stderr, "positioner-serial-bench: %s\n", qPrintable(rig->error));
@@ -110,6 +112,7 @@ int runSoak(double minutes, int loadThreads, bool loosest) {
   clock.start();
   const qint64 endMs = static_cast<qint64>(minutes * 60'000.0);
   int falseTrips = 0;
+  int tripsInHostStalls = 0;  // a stall of ≥ 20 ms on some CPU within the 150 ms before the trip
   int step = 0;
   qint64 nextStepMs = 2000;
   double loadMax = 0.0;
@@ -128,15 +131,23 @@ int runSoak(double minutes, int loadThreads, bool loosest) {
       lateMax = std::max(lateMax, ms);
       if (ms > 10.0) {
         ++lateOver10;
-        std::printf("  loop woke %.1f ms late at %.1f s\n", ms,
-                    static_cast<double>(clock.elapsed()) / 1000.0);
+        const auto now = HostStallMonitor::Clock::now();
+        std::printf("  loop woke %.1f ms late at %.1f s (host stall %.1f ms)\n", ms,
+                    static_cast<double>(clock.elapsed()) / 1000.0,
+                    stalls.longestStallMsIn(now - std::chrono::milliseconds(150), now));
       }
     }
     status = session.status();
     if (status.rigState == RigState::kFaulted) {
       ++falseTrips;
-      std::printf("  false trip %d at %.1f s: %s\n", falseTrips,
-                  static_cast<double>(clock.elapsed()) / 1000.0, qPrintable(status.faultText));
+      const auto now = HostStallMonitor::Clock::now();
+      const double stallMs = stalls.longestStallMsIn(now - std::chrono::milliseconds(150), now);
+      if (stallMs >= 20.0) ++tripsInHostStalls;
+      std::printf(
+          "  false trip %d at %.1f s: %s (longest host stall in the 150 ms before: "
+          "%.1f ms)\n",
+          falseTrips, static_cast<double>(clock.elapsed()) / 1000.0, qPrintable(status.faultText),
+          stallMs);
       std::fflush(stdout);
       session.clearFault();
       for (int i = 0; i < 200 && session.status().rigState != RigState::kDisabled; ++i)
@@ -184,7 +195,29 @@ int runSoak(double minutes, int loadThreads, bool loosest) {
               lateCount(status, "drive", ", longest silence"),
               lateCount(status, "encoder", "longest gap"),
               lateCount(status, "drive", "loop longest silence"));
+  std::printf("  host stalls seen at SCHED_FIFO 99: %s%s\n", describeStalls(stalls).c_str(),
+              stalls.setupProblem().empty() ? "" : (" (" + stalls.setupProblem() + ")").c_str());
+  std::printf("  false trips within 150 ms after a host stall of >= 20 ms: %d of %d\n",
+              tripsInHostStalls, falseTrips);
   return falseTrips == 0 ? 0 : 1;
+}
+
+int runHostStalls(double seconds, int loadThreads) {
+  const CpuLoad load(loadThreads);
+  const HostStallMonitor stalls;
+  const auto start = HostStallMonitor::Clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+  std::printf(
+      "positioner-serial-bench --host-stalls %.0f --load %d: one SCHED_FIFO 99 thread "
+      "per CPU waking every 1 ms, %d busy threads beside; load average %.1f\n",
+      seconds, loadThreads, loadThreads, loadAverage());
+  for (const HostStallMonitor::Stall& s : stalls.recentStalls())
+    if (s.lateMs >= 20.0)
+      std::printf("  CPU %d stalled %.1f ms, ending at %.3f s\n", s.cpu, s.lateMs,
+                  std::chrono::duration<double>(s.woke - start).count());
+  std::printf("  %s%s\n", describeStalls(stalls).c_str(),
+              stalls.setupProblem().empty() ? "" : (" (" + stalls.setupProblem() + ")").c_str());
+  return 0;
 }
 
 int runFaultLatencies(int loadThreads) {

@@ -101,6 +101,7 @@ void addFault(HeaderBuilder& h, const std::optional<RunFault>& fault) {
   h.add("fault_kind", fault->kind);
   h.add("fault_t_s", fault->tS);
   h.add("fault_message", fault->message);
+  h.add("fault_host_stall_ms", fault->hostStallMs);
 }
 
 // A header value stays on its line: line breaks become spaces before quoting.

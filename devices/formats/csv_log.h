@@ -39,10 +39,11 @@ using CsvHeader = std::vector<std::pair<QString, QString>>;
 // What ended a run on a rig that faults (devices/rig_fault.h), with the run time of the period
 // it was detected in.
 struct RunFault {
-  QString device;   // "drive", "encoder", "loop", "host", "rig"
-  QString kind;     // a stable keyword: "no_reply", "bad_frame", "frozen", "watchdog", …
-  QString message;  // the operator's text, naming the port
-  double tS = 0.0;  // run time (t_s of the log) of the period the fault was detected in
+  QString device;            // "drive", "encoder", "loop", "host", "rig"
+  QString kind;              // a stable keyword: "no_reply", "bad_frame", "frozen", "watchdog", …
+  QString message;           // the operator's text, naming the port
+  double tS = 0.0;           // run time (t_s of the log) of the period the fault was detected in
+  double hostStallMs = 0.0;  // RigFault::hostStallMs: the host's own CPU stall just before
 };
 
 struct CsvLogInfo {
