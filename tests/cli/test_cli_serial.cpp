@@ -25,11 +25,9 @@
 
 namespace {
 
-// A noise-free start from which the switching PID settles on 0° within ≈ 1.4 s over the serial
-// path (measured: 1.32–1.37 s when it does); the run lasts 5 s.
+// A noise-free start 291 counts out, for the tests of the serial path's records and faults.
 constexpr char kTheta0Deg[] = "0.1";
 constexpr double kTheta0 = 0.1;
-constexpr char kRunS[] = "5";
 // With the loose fault bounds of emulator_support.h: a VM stall is not a rig fault here.
 QStringList serialRun(const ps::test::EmulatorProcess& emu, const QString& durationS) {
   return QStringList{"run", "--controller", "switching"} + ps::test::serialRigArgs(emu) +
@@ -120,13 +118,36 @@ QList<QStringList> csvRows(const QString& path) {
   return rows;
 }
 
+// The first approach from above the target: when the reading first reaches it, and the
+// deepest overshoot after, in counts (the columns t_s, theta_true_deg, theta_meas_deg, …).
+struct FirstApproach {
+  double crossingS = -1.0;
+  double peakCounts = 0.0;
+  double peakS = -1.0;
+};
+
+FirstApproach firstApproach(const QList<QStringList>& rows) {
+  FirstApproach a;
+  for (const QStringList& row : rows) {
+    if (row.size() < 3) continue;
+    const double t = row[0].toDouble();
+    const double counts = row[2].toDouble() / ps::kCountDeg;
+    if (a.crossingS < 0.0 && counts <= 0.0) a.crossingS = t;
+    if (a.crossingS >= 0.0 && counts < a.peakCounts) {
+      a.peakCounts = counts;
+      a.peakS = t;
+    }
+  }
+  return a;
+}
+
 }  // namespace
 
 class TestCliSerial : public QObject {
   Q_OBJECT
 
  private slots:
-  void switchingPidSettlesOverTheSerialPath();
+  void switchingPidFollowsTheSimulatedRigOverTheSerialPath();
   void reportHasTheFieldsOfASimulatedRun();
   void faultDuringTheRunEndsItWithTheLogIntact();
   void killLosesAtMostTheLastSecondOfTheLiveLog();
@@ -139,35 +160,62 @@ class TestCliSerial : public QObject {
   void readmeSerialExampleWorksAsWritten();
 };
 
-void TestCliSerial::switchingPidSettlesOverTheSerialPath() {
-  // Over a real-time path where the shaft stops depends on how the periods fall against the
-  // emulator's wall-clock physics: on a quiet machine within ±2 counts (in the ±1-count band in
-  // about 3 runs of 4), in a noisy hour of this VM anywhere in −12…+1 counts (8 runs, unchanged
-  // code). Every run must bring the shaft from 291 counts out to within 20 (a wrong sign, scale
-  // or a lost command would leave it out there or drive it away); one of three must meet the
-  // paper's ±1-count criterion.
-  bool settled = false;
-  for (int attempt = 1; attempt <= 3 && !settled; ++attempt) {
-    ps::test::EmulatorProcess emu;
+void TestCliSerial::switchingPidFollowsTheSimulatedRigOverTheSerialPath() {
+  // The serial path carries the law to the same plant as the simulated rig: from 0.1° (291
+  // counts) the first approach, where the shaft moves many counts a period and host timing
+  // hardly matters, is the simulated rig's (measured: the crossing at 0.19 s on both, the
+  // overshoot −218…−221 counts simulated, −219…−227 over the serial path, at 0.34 s on both).
+  // A wrong sign, scale or delay, or a lost command, moves these. Where the shaft then comes to
+  // rest is not compared: the last counts depend on how the periods fall against the physics
+  // (the shaft sticks a few counts past the target with φ·σ > 0 and the integral needs tens of
+  // seconds there, docs/paper-reproduction.md), on the simulated rig too, where 4 of 9 seeds
+  // settle within 20 s from this start. Settling is a rate, judged by the studies.
+  QTemporaryDir dir;
+  const QString simCsv = dir.filePath(QStringLiteral("sim.csv"));
+  const QString serialCsv = dir.filePath(QStringLiteral("serial.csv"));
+  const ps::test::ProcessResult sim =
+      ps::test::runProcess(QStringLiteral(POSITIONER_CLI),
+                           {"run", "--controller", "switching", "--theta0", kTheta0Deg,
+                            "--setpoint", "0", "--duration", "5", "--seed", "1", "--csv", simCsv},
+                           60000);
+  QVERIFY2(sim.exitCode == 0, qPrintable(sim.err));
+  // A run the rig faulted for silence right after this machine's own CPU stopped (the fault's
+  // host_stall_ms ≥ 20: a virtual CPU descheduled by its host, up to 100 ms on the CI machine
+  // under load; docs/serial-rig.md, "Host stalls") is run again, up to 3 times; any other fault
+  // fails the test.
+  ps::test::EmulatorProcess emu;
+  ps::test::ProcessResult r;
+  for (int hostStalls = 0;; ++hostStalls) {
     PS_START_EMULATOR(emu, "--noise", "off", "--theta0", kTheta0Deg);
-    const ps::test::ProcessResult r = ps::test::runProcess(
-        QStringLiteral(POSITIONER_CLI), serialRun(emu, kRunS) + QStringList{"--json"}, 60000);
-    QVERIFY2(r.exitCode == 0, qPrintable(r.err));
-    const QJsonObject run = onlyRun(r.out);
-    QCOMPARE(run.value("rig").toString(), QStringLiteral("serial"));
-    // θ0 is where the shaft was, as the encoder read it.
-    PS_NEAR(run.value("theta0_deg").toDouble(), kTheta0, ps::kCountDeg);
-    const double finalCounts = run.value("final_error_counts").toDouble();
-    QVERIFY2(std::abs(finalCounts) <= 20.0, qPrintable(r.out));
-    settled = run.value("settled").toBool();
-    qInfo("attempt %d: settled %s, final error %g counts, settling time %s s", attempt,
-          settled ? "yes" : "no", finalCounts,
-          qPrintable(run.value("settling_time_s").toVariant().toString()));
-    if (settled) QVERIFY(run.value("settling_time_s").toDouble() <= 5.0);
-    // The run ended with the motor switched off.
-    QCOMPARE(emu.state().value("motor_on").toBool(), false);
+    r = ps::test::runProcess(QStringLiteral(POSITIONER_CLI),
+                             serialRun(emu, "5") + QStringList{"--json", "--csv", serialCsv},
+                             60000);
+    const QJsonObject fault =
+        QJsonDocument::fromJson(r.out.toUtf8()).object().value("fault").toObject();
+    if (r.exitCode != 1 || fault.value("host_stall_ms").toDouble() < 20.0 || hostStalls == 3) break;
+    qInfo("run again after a host stall: %s", qPrintable(r.err.trimmed()));
+    emu.stop();
   }
-  QVERIFY(settled);
+  QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+  const QJsonObject run = onlyRun(r.out);
+  QCOMPARE(run.value("rig").toString(), QStringLiteral("serial"));
+  // θ0 is where the shaft was, as the encoder read it.
+  PS_NEAR(run.value("theta0_deg").toDouble(), kTheta0, ps::kCountDeg);
+  const FirstApproach simulated = firstApproach(csvRows(simCsv));
+  const FirstApproach serial = firstApproach(csvRows(serialCsv));
+  qInfo(
+      "crossing %.2f s / %.2f s, overshoot %.0f / %.0f counts at %.2f s / %.2f s (simulated / "
+      "serial)",
+      simulated.crossingS, serial.crossingS, simulated.peakCounts, serial.peakCounts,
+      simulated.peakS, serial.peakS);
+  QVERIFY(simulated.crossingS > 0.0 && serial.crossingS > 0.0);
+  PS_NEAR(serial.crossingS, simulated.crossingS, 0.025);
+  PS_NEAR(serial.peakS, simulated.peakS, 0.035);
+  PS_NEAR(serial.peakCounts, simulated.peakCounts, 20.0);
+  // It comes back and stays near the target, without driving away or hunting far out.
+  QVERIFY2(std::abs(run.value("final_error_counts").toDouble()) <= 20.0, qPrintable(r.out));
+  // The run ended with the motor switched off.
+  QCOMPARE(emu.state().value("motor_on").toBool(), false);
 }
 
 void TestCliSerial::reportHasTheFieldsOfASimulatedRun() {
@@ -244,13 +292,16 @@ void TestCliSerial::faultDuringTheRunEndsItWithTheLogIntact() {
   QCOMPARE(fault.value("kind").toString(), QStringLiteral("no_reply"));
   QVERIFY2(fault.value("message").toString().startsWith(QStringLiteral("encoder: no reply for ")),
            qPrintable(out));
-  QVERIFY(fault.value("message").toString().endsWith(QStringLiteral(" on ") + emu.encoderPath()));
+  // The port is named; a host stall just before would add a sentence after it.
+  QVERIFY(fault.value("message").toString().contains(QStringLiteral(" on ") + emu.encoderPath()));
+  QVERIFY(fault.value("host_stall_ms").isDouble());
   QCOMPARE(QJsonDocument::fromJson(out.toUtf8()).object().value("fault").toObject(), fault);
   const QMap<QString, QString> header = csvHeader(csv);
   QCOMPARE(header.value("fault"), QStringLiteral("encoder no_reply"));
   QCOMPARE(header.value("fault_kind"), QStringLiteral("no_reply"));
   QCOMPARE(header.value("fault_message"), fault.value("message").toString());
   QCOMPARE(header.value("fault_t_s").toDouble(), fault.value("t_s").toDouble());
+  QCOMPARE(header.value("fault_host_stall_ms").toDouble(), fault.value("host_stall_ms").toDouble());
 
   // One row per period, contiguous from 0, each with the TC it sent: every row up to the
   // injection, and none after the encoder fell silent (the fault came before its 4th poll).

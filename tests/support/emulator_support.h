@@ -25,7 +25,9 @@ class EmulatorProcess {
   EmulatorProcess() = default;
   EmulatorProcess(const EmulatorProcess&) = delete;
   EmulatorProcess& operator=(const EmulatorProcess&) = delete;
-  ~EmulatorProcess() {
+  ~EmulatorProcess() { stop(); }
+  // Ends it (it can be started again).
+  void stop() {
     if (m_process.state() == QProcess::NotRunning) return;
     m_process.write("quit\n");  // the end of its stdin alone does not end it
     m_process.closeWriteChannel();
