@@ -297,6 +297,7 @@ CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
   std::vector<QByteArray> fields;
   std::vector<std::pair<QString, qsizetype>> headerLines;  // key, line number
   qsizetype lineNo = 0;
+  bool trueAngleUnknown = false;
   qsizetype pos = 0;
   while (pos < bytes.size()) {
     ++lineNo;
@@ -337,6 +338,11 @@ CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
                                     .arg(got, columns[c], QLatin1String(kCsvColumns)));
       }
       fieldCount = static_cast<qsizetype>(fields.size());
+      // A real rig does not know the shaft's true angle: its logs write theta_true_deg = nan.
+      trueAngleUnknown =
+          std::any_of(result.header.begin(), result.header.end(), [](const auto& kv) {
+            return kv.first == QLatin1String("rig") && kv.second == QLatin1String("serial");
+          });
       continue;
     }
     double v[kSampleColumns - 1];
@@ -350,7 +356,7 @@ CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
         const QByteArray& f = fields[size_t(c)];
         if (!parseDouble(f, &v[c]))
           return QStringLiteral("%1 = '%2' is not a number").arg(columns[c], QString::fromUtf8(f));
-        if (!std::isfinite(v[c]))
+        if (!std::isfinite(v[c]) && !(c == 1 && trueAngleUnknown && std::isnan(v[c])))
           return QStringLiteral("%1 = '%2' is not finite").arg(columns[c], QString::fromUtf8(f));
       }
       bool ok = false;

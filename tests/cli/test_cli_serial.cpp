@@ -18,6 +18,7 @@
 #include <QtTest>
 #include <cmath>
 
+#include "devices/formats/csv_read.h"
 #include "emulator_support.h"
 #include "process_support.h"
 #include "test_support.h"
@@ -236,6 +237,13 @@ void TestCliSerial::reportHasTheFieldsOfASimulatedRun() {
     QVERIFY2(header.contains(key), qPrintable(QStringLiteral("no `") + key + "` in the header"));
   QCOMPARE(header.value("rig"), QStringLiteral("serial"));
   QCOMPARE(header.value("fault"), QStringLiteral("none"));
+  // The studio loads it back (Runs → Open…): theta_true_deg = nan is the serial rig's unknown,
+  // and the recomputed metrics are the run's.
+  const ps::CsvReadResult back = ps::readRunCsv(csv);
+  QVERIFY2(back.ok(), qPrintable(back.error));
+  QVERIFY(std::isnan(back.samples.front().thetaTrueDeg));
+  QCOMPARE(back.metrics.finalErrorCounts,
+           onlyRun(serial.out).value("final_error_counts").toDouble());
   QCOMPARE(header.value("drive_port"), emu.drivePath());
   QCOMPARE(header.value("encoder_port"), emu.encoderPath());
   QCOMPARE(header.value("drive_baud"), QStringLiteral("57600"));

@@ -50,6 +50,24 @@ class TestCsvRead : public QObject {
   Q_OBJECT
 
  private slots:
+  // theta_true_deg = nan is a real rig's "not known", read as NaN; in a simulated log it is
+  // corruption and refused.
+  void unknownTrueAngleOnlyInASerialLog() {
+    QByteArray sim = validFile();
+    sim.replace("0.01,0.0099,0.0099,", "0.01,nan,0.0099,");
+    const ps::CsvReadResult refused = ps::parseRunCsv(sim, QStringLiteral("sim.csv"));
+    QVERIFY(!refused.ok());
+    QVERIFY2(refused.error.contains(QLatin1String("theta_true_deg = 'nan' is not finite")),
+             qPrintable(refused.error));
+    QByteArray serial = sim;
+    serial.prepend("# rig: serial\r\n");
+    const ps::CsvReadResult read = ps::parseRunCsv(serial, QStringLiteral("serial.csv"));
+    QVERIFY2(read.ok(), qPrintable(read.error));
+    QCOMPARE(read.samples.size(), std::size_t{3});
+    QVERIFY(std::isnan(read.samples[1].thetaTrueDeg));
+    QCOMPARE(read.samples[1].thetaMeasDeg, 0.0099);
+  }
+
   void roundTripIsExact_data() {
     QTest::addColumn<int>("kind");
     QTest::newRow("switching") << int(ps::ControllerKind::kSwitching);
