@@ -196,6 +196,7 @@ void LoopWorker::engageEmergencyStop() {
             RunFault{QStringLiteral("host"), QStringLiteral("estop"),
                      QStringLiteral("emergency stop: current zero, motor off"), 0.0});
   halt(QStringLiteral("emergency stop"), true);
+  m_liveLog.appendEvent(QStringLiteral("estop host: emergency stop: current zero, motor off"));
   flushLiveLogNow();
   if (!wasLatched)
     say("warning", QStringLiteral("emergency stop: current zero, motor off; latched until reset"));
@@ -218,6 +219,10 @@ void LoopWorker::watchRigState() {
     halt(QStringLiteral("fault: ") + m_faultText);
     m_rig->disable();
     say("error", QStringLiteral("rig fault: ") + m_faultText);
+    m_liveLog.appendEvent(QStringLiteral("fault %1 %2: %3")
+                              .arg(fault ? QString::fromStdString(fault->device) : "rig",
+                                   fault ? QString::fromStdString(fault->kind) : "fault",
+                                   m_faultText));
     flushLiveLogNow();  // every row up to the fault on disk, not within the next second
   } else if (previous == RigState::kEnabled) {
     finishRun(QStringLiteral("motor disabled"));

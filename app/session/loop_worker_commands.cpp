@@ -66,6 +66,8 @@ void LoopWorker::apply(const worker::ResetEmergencyStop& command) {
 void LoopWorker::apply(const worker::ClearFault&) {
   if (const std::string why = m_rig->clearFault(); !why.empty())
     say("error", QStringLiteral("cannot clear the fault: ") + QString::fromStdString(why));
+  else
+    m_liveLog.appendEvent(QStringLiteral("fault cleared"));
 }
 
 // Limits and pacing now; run duration, compensation and controller at the next move.

@@ -345,6 +345,10 @@ CsvReadResult parseRunCsv(const QByteArray& bytes, const QString& name) {
           });
       continue;
     }
+    if (line.startsWith("# ")) {  // an event among the rows
+      if (!unterminated) result.events.push_back(QString::fromUtf8(line.sliced(2)));
+      continue;
+    }
     double v[kSampleColumns - 1];
     int mode = 0;
     // One data row into v and mode; why it is malformed, or empty.

@@ -33,6 +33,8 @@ struct CsvReadResult {
   // The last line had no line end and did not parse as a row (a live log cut by a kill in the
   // middle of a write): it was left out, every row before it kept.
   bool tornLastLine = false;
+  // `# …` lines among the rows (a live log's events, live_log.h), without the "# ", in order.
+  std::vector<QString> events;
 
   [[nodiscard]] bool ok() const { return error.isEmpty(); }
   [[nodiscard]] std::optional<QString> value(const QString& key) const;

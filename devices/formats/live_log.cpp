@@ -15,6 +15,7 @@ QString LiveLog::open(const QString& path, const CsvHeader& header) {
   m_buffer.reserve(64 * 1024);
   appendCsvHeader(m_buffer, header);
   m_rowsBuffered = m_rowsWritten = 0;
+  m_lastRowTS = 0.0;
   return flush();
 }
 
@@ -22,6 +23,14 @@ void LiveLog::append(const Sample& sample) {
   if (!m_file.isOpen()) return;
   appendCsvRow(m_buffer, sample);
   ++m_rowsBuffered;
+  m_lastRowTS = sample.tS;
+}
+
+void LiveLog::appendEvent(const QString& text) {
+  if (!m_file.isOpen()) return;
+  QString line = text;
+  line.replace(QLatin1Char('\n'), QLatin1Char(' ')).replace(QLatin1Char('\r'), QLatin1Char(' '));
+  m_buffer += "# event: t_s=" + csvNumber(m_lastRowTS).toUtf8() + ' ' + line.toUtf8() + '\n';
 }
 
 QString LiveLog::flushIfDue(Clock::time_point now) {

@@ -32,6 +32,10 @@ class LiveLog {
   // message, empty on success. An open log is closed first.
   [[nodiscard]] QString open(const QString& path, const CsvHeader& header);
   void append(const Sample& sample);
+  // An event line among the rows, `# event: t_s=<t> <text>` (t of the last row appended): what a
+  // log written as it goes cannot put in its header, such as a fault or an emergency stop.
+  // Buffered and written with the rows; csv_read collects such lines (CsvReadResult::events).
+  void appendEvent(const QString& text);
   // Writes and flushes what is buffered once kFlushInterval has passed since the last write.
   // An error message (the log is then closed), empty otherwise.
   [[nodiscard]] QString flushIfDue(Clock::time_point now);
@@ -47,6 +51,7 @@ class LiveLog {
   QByteArray m_buffer;
   long long m_rowsBuffered = 0;
   long long m_rowsWritten = 0;
+  double m_lastRowTS = 0.0;
   Clock::time_point m_lastWrite{};
 };
 

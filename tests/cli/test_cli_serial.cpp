@@ -279,10 +279,12 @@ void TestCliSerial::faultDuringTheRunEndsItWithTheLogIntact() {
   PS_START_EMULATOR(emu, "--noise", "off", "--theta0", kTheta0Deg);
   QTemporaryDir dir;
   const QString csv = dir.filePath(QStringLiteral("run.csv"));
+  const QString live = dir.filePath(QStringLiteral("live.csv"));
   QProcess cli;
   // Half a second into the run (TC commands the drive took), the encoder goes silent.
-  PS_START_CLI_UNTIL_TC(cli, (serialRun(emu, "20") + QStringList{"--csv", csv, "--json"}), emu, 50,
-                        10000);
+  PS_START_CLI_UNTIL_TC(
+      cli, (serialRun(emu, "20") + QStringList{"--csv", csv, "--json", "--live-log", live}), emu,
+      50, 10000);
   const int tcBefore = emu.state().value("tc_count").toInt();
   QVERIFY(emu.inject("encoder-silence"));
   const int tcAfter = emu.state().value("tc_count").toInt();
@@ -310,6 +312,14 @@ void TestCliSerial::faultDuringTheRunEndsItWithTheLogIntact() {
   QCOMPARE(header.value("fault_message"), fault.value("message").toString());
   QCOMPARE(header.value("fault_t_s").toDouble(), fault.value("t_s").toDouble());
   QCOMPARE(header.value("fault_host_stall_ms").toDouble(), fault.value("host_stall_ms").toDouble());
+  // The live log, whose header was written before the run, has the fault as an event line.
+  const ps::CsvReadResult liveLog = ps::readRunCsv(live);
+  QVERIFY2(liveLog.ok(), qPrintable(liveLog.error));
+  QVERIFY(!liveLog.events.empty());
+  QVERIFY2(liveLog.events.front().startsWith(QStringLiteral("event: t_s=")) &&
+               liveLog.events.front().contains(QStringLiteral(" fault encoder no_reply: ") +
+                                               fault.value("message").toString()),
+           qPrintable(liveLog.events.front()));
 
   // One row per period, contiguous from 0, each with the TC it sent: every row up to the
   // injection, and none after the encoder fell silent (the fault came before its 4th poll).

@@ -52,6 +52,19 @@ class TestCsvRead : public QObject {
  private slots:
   // theta_true_deg = nan is a real rig's "not known", read as NaN; in a simulated log it is
   // corruption and refused.
+  // A live log's event lines among the rows are kept, in order, and the rows around them read.
+  void eventLinesAmongTheRowsAreKept() {
+    QByteArray file = validFile();
+    file.replace("0.02,0.0098,",
+                 "# event: t_s=0.01 fault drive no_reply: drive: no reply\r\n0.02,0.0098,");
+    const ps::CsvReadResult read = ps::parseRunCsv(file, QStringLiteral("live.csv"));
+    QVERIFY2(read.ok(), qPrintable(read.error));
+    QCOMPARE(read.samples.size(), std::size_t{3});
+    QCOMPARE(read.events.size(), std::size_t{1});
+    QCOMPARE(read.events.front(),
+             QStringLiteral("event: t_s=0.01 fault drive no_reply: drive: no reply"));
+  }
+
   void unknownTrueAngleOnlyInASerialLog() {
     QByteArray sim = validFile();
     sim.replace("0.01,0.0099,0.0099,", "0.01,nan,0.0099,");
