@@ -34,6 +34,8 @@ class HostStallMonitor {
 
   // "" when every probe got its CPU and SCHED_FIFO 99, else what it lacks.
   [[nodiscard]] std::string setupProblem() const;
+  // Every probe runs pinned at SCHED_FIFO 99: a stall it sees is the CPU's, not the scheduler's.
+  [[nodiscard]] bool seesCpuStalls() const { return setupProblem().empty(); }
   // The longest stall on any CPU that overlaps [from, to]; 0 when none was recorded.
   [[nodiscard]] double longestStallMsIn(Clock::time_point from, Clock::time_point to) const;
   [[nodiscard]] std::vector<Stall> recentStalls() const;

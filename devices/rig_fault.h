@@ -23,7 +23,8 @@ struct RigFault {
   std::string kind;
   std::string message;
   // For a silence (no_reply, partial, watchdog, timeout): the longest stall of the host's own
-  // CPUs in the 150 ms before it (host_stall_monitor.h), 0 when none or for other kinds.
+  // CPUs in the 150 ms before it (host_stall_monitor.h); NaN when the monitor could not run at
+  // SCHED_FIFO 99 (no privilege), 0 when none or for other kinds.
   double hostStallMs = 0.0;
 };
 

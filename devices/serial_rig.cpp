@@ -200,8 +200,9 @@ void SerialRig::latchFault(std::string device, std::string kind, std::string tex
       kind = "timeout";
     }
   }
-  m_faultHostStallMs = 0.0;
-  if (m_hostStalls && isSilence(kind)) {
+  m_faultHostStallMs = std::numeric_limits<double>::quiet_NaN();  // not measured
+  if (!isSilence(kind)) m_faultHostStallMs = 0.0;
+  if (m_hostStalls && m_hostStalls->seesCpuStalls() && isSilence(kind)) {
     const auto now = HostStallMonitor::Clock::now();
     m_faultHostStallMs = m_hostStalls->longestStallMsIn(now - kStallLookback, now);
     if (m_faultHostStallMs >= kNamedStallMs)

@@ -3,6 +3,7 @@
 
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <cmath>
 #include <optional>
 
 #include "cli/cli_report.h"
@@ -49,7 +50,8 @@ QJsonValue faultJson(const std::optional<RunFault>& fault) {
   f["kind"] = fault->kind;
   f["message"] = fault->message;
   f["t_s"] = fault->tS;
-  f["host_stall_ms"] = fault->hostStallMs;
+  f["host_stall_ms"] = std::isnan(fault->hostStallMs) ? QJsonValue(QJsonValue::Null)
+                                                      : QJsonValue(fault->hostStallMs);
   return f;
 }
 

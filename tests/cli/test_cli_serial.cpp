@@ -304,14 +304,19 @@ void TestCliSerial::faultDuringTheRunEndsItWithTheLogIntact() {
            qPrintable(out));
   // The port is named; a host stall just before would add a sentence after it.
   QVERIFY(fault.value("message").toString().contains(QStringLiteral(" on ") + emu.encoderPath()));
-  QVERIFY(fault.value("host_stall_ms").isDouble());
+  // A number where the host-stall monitor runs at SCHED_FIFO 99, else null (not measured).
+  QVERIFY(fault.value("host_stall_ms").isDouble() || fault.value("host_stall_ms").isNull());
   QCOMPARE(QJsonDocument::fromJson(out.toUtf8()).object().value("fault").toObject(), fault);
   const QMap<QString, QString> header = csvHeader(csv);
   QCOMPARE(header.value("fault"), QStringLiteral("encoder no_reply"));
   QCOMPARE(header.value("fault_kind"), QStringLiteral("no_reply"));
   QCOMPARE(header.value("fault_message"), fault.value("message").toString());
   QCOMPARE(header.value("fault_t_s").toDouble(), fault.value("t_s").toDouble());
-  QCOMPARE(header.value("fault_host_stall_ms").toDouble(), fault.value("host_stall_ms").toDouble());
+  if (fault.value("host_stall_ms").isDouble())
+    QCOMPARE(header.value("fault_host_stall_ms").toDouble(),
+             fault.value("host_stall_ms").toDouble());
+  else
+    QCOMPARE(header.value("fault_host_stall_ms"), QStringLiteral("nan"));
   // The live log, whose header was written before the run, has the fault as an event line.
   const ps::CsvReadResult liveLog = ps::readRunCsv(live);
   QVERIFY2(liveLog.ok(), qPrintable(liveLog.error));
