@@ -15,6 +15,9 @@ constexpr auto kProbePeriod = std::chrono::milliseconds(2);
 HostStallMonitor::HostStallMonitor() {
   const int cpus = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   m_longestMs.assign(static_cast<std::size_t>(cpus), 0.0);
+  m_lastWakeNs = std::make_unique<std::atomic<std::int64_t>[]>(static_cast<std::size_t>(cpus));
+  const std::int64_t now = Clock::now().time_since_epoch().count();
+  for (int cpu = 0; cpu < cpus; ++cpu) m_lastWakeNs[static_cast<std::size_t>(cpu)].store(now);
   for (int cpu = 0; cpu < cpus; ++cpu)
     m_threads.emplace_back([this, cpu](const std::stop_token& stop) { probe(stop, cpu); });
 }
@@ -41,6 +44,8 @@ void HostStallMonitor::probe(const std::stop_token& stop, int cpu) {
   while (!stop.stop_requested()) {
     std::this_thread::sleep_until(next);
     const Clock::time_point now = Clock::now();
+    m_lastWakeNs[static_cast<std::size_t>(cpu)].store(now.time_since_epoch().count(),
+                                                      std::memory_order_relaxed);
     const double lateMs = std::chrono::duration<double, std::milli>(now - next).count();
     if (lateMs >= kRecordedMs) {
       const std::lock_guard lock(m_mutex);
@@ -69,6 +74,14 @@ double HostStallMonitor::longestStallMsIn(Clock::time_point from, Clock::time_po
     const auto began = s.woke - std::chrono::duration_cast<Clock::duration>(
                                     std::chrono::duration<double, std::milli>(s.lateMs));
     if (s.woke >= from && began <= to) longest = std::max(longest, s.lateMs);
+  }
+  const Clock::time_point now = Clock::now();
+  for (std::size_t cpu = 0; cpu < m_longestMs.size(); ++cpu) {
+    const Clock::time_point woke{
+        Clock::duration(m_lastWakeNs[cpu].load(std::memory_order_relaxed))};
+    const double ongoingMs =
+        std::chrono::duration<double, std::milli>(now - woke - kProbePeriod).count();
+    if (ongoingMs >= kRecordedMs && woke <= to) longest = std::max(longest, ongoingMs);
   }
   return longest;
 }

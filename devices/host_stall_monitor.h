@@ -6,9 +6,11 @@
 // silence fault that follows such a stall says so, so that an operator, a test or a soak can
 // tell a PC that stalls from a device that fails. Without the privilege for SCHED_FIFO the
 // probes run at normal priority and see ordinary scheduling delays too (setupProblem()).
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -36,7 +38,8 @@ class HostStallMonitor {
   [[nodiscard]] std::string setupProblem() const;
   // Every probe runs pinned at SCHED_FIFO 99: a stall it sees is the CPU's, not the scheduler's.
   [[nodiscard]] bool seesCpuStalls() const { return setupProblem().empty(); }
-  // The longest stall on any CPU that overlaps [from, to]; 0 when none was recorded.
+  // The longest stall on any CPU that overlaps [from, to]; 0 when none was recorded. A CPU
+  // stalled right now counts too (its probe cannot record a stall before it runs again).
   [[nodiscard]] double longestStallMsIn(Clock::time_point from, Clock::time_point to) const;
   [[nodiscard]] std::vector<Stall> recentStalls() const;
   [[nodiscard]] std::vector<double> longestPerCpuMs() const;
@@ -49,6 +52,8 @@ class HostStallMonitor {
   mutable std::mutex m_mutex;
   std::deque<Stall> m_stalls;
   std::vector<double> m_longestMs;
+  // Per CPU: when its probe last woke (steady-clock ns), read without the lock.
+  std::unique_ptr<std::atomic<std::int64_t>[]> m_lastWakeNs;
   std::uint64_t m_over5 = 0, m_over20 = 0, m_over40 = 0;
   std::string m_problem;
   std::vector<std::jthread> m_threads;  // last: stopped and joined before the rest goes

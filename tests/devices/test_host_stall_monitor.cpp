@@ -1,10 +1,13 @@
 // The host-stall monitor sees a stop of the whole process as a stall of every CPU's probe, and
 // a quiet process as none (devices/host_stall_monitor.h).
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <QtTest>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -71,6 +74,40 @@ class TestHostStallMonitor : public QObject {
     // Every probe was stopped for the 80 ms: each CPU's longest stall covers most of it.
     QVERIFY2(r.shortestLongestMs >= 60.0, qPrintable(QString::number(r.shortestLongestMs)));
     QVERIFY2(r.inWindowMs >= 60.0, qPrintable(QString::number(r.inWindowMs)));
+  }
+
+  // A CPU taken away right now counts before its probe can record it: a thread of the probe's
+  // priority spinning on CPU 0 keeps the probe from running, and a query from CPU 1 sees it.
+  void cpuStalledRightNowCounts() {
+    if (std::thread::hardware_concurrency() < 2) QSKIP("needs two CPUs");
+    ps::HostStallMonitor monitor;
+    if (!monitor.seesCpuStalls()) QSKIP("no privilege for SCHED_FIFO 99");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::atomic<bool> spinning{false};
+    std::thread spinner([&] {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(0, &set);
+      sched_param param{};
+      param.sched_priority = 99;
+      pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+      spinning = true;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(80);
+      while (std::chrono::steady_clock::now() < end) {
+      }
+    });
+    while (!spinning) std::this_thread::yield();
+    // Pinned away from CPU 0, the asking thread runs while the spinner holds it.
+    cpu_set_t other;
+    CPU_ZERO(&other);
+    CPU_SET(1, &other);
+    pthread_setaffinity_np(pthread_self(), sizeof other, &other);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const auto now = ps::HostStallMonitor::Clock::now();
+    const double seen = monitor.longestStallMsIn(now - std::chrono::milliseconds(150), now);
+    spinner.join();
+    QVERIFY2(seen >= 30.0, qPrintable(QString::number(seen)));
   }
 
   void windowBeforeAStallSeesNone() {
