@@ -21,13 +21,6 @@ QString orDash(const std::optional<double>& v, int decimals) {
   return v ? QString::number(*v, 'f', decimals) : QStringLiteral("-");
 }
 
-QString controllerText(const ControllerSpec& c) {
-  QString name = QString::fromStdString(controllerName(c.kind));
-  if (c.kind == ControllerKind::kReset)
-    name += QStringLiteral(" t") + QString::number(c.resetTuning);
-  return name;
-}
-
 QString rateText(int hits, int runs, const RateInterval& ci) {
   if (runs == 0) return QStringLiteral("-");
   return QStringLiteral("%1 [%2, %3]")
@@ -62,7 +55,8 @@ QStringList headers(const StudyPlan& plan) {
 }
 
 QStringList textRow(const StudyCell& cell, const QStringList& headers) {
-  QStringList row{controllerText(cell.controller), shortest(cell.payloadNm)};
+  QStringList row{QString::fromStdString(controllerLabel(cell.controller)),
+                  shortest(cell.payloadNm)};
   if (cell.gridValues) row << shortest((*cell.gridValues)[0]) << shortest((*cell.gridValues)[1]);
   if (!cell.allowed()) {
     row << QStringLiteral("0") << QStringLiteral("not allowed (Assumption 1)");
