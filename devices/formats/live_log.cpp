@@ -30,7 +30,7 @@ void LiveLog::appendEvent(const QString& text) {
   if (!m_file.isOpen()) return;
   QString line = text;
   line.replace(QLatin1Char('\n'), QLatin1Char(' ')).replace(QLatin1Char('\r'), QLatin1Char(' '));
-  m_buffer += "# event: t_s=" + csvNumber(m_lastRowTS).toUtf8() + ' ' + line.toUtf8() + '\n';
+  m_buffer += "# event: t_s=" + csvNumber(m_lastRowTS).toUtf8() + ' ' + line.toUtf8() + "\r\n";
 }
 
 QString LiveLog::flushIfDue(Clock::time_point now) {
