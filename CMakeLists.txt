@@ -29,6 +29,9 @@ add_subdirectory(devices)
 add_subdirectory(plots)
 add_subdirectory(app)
 add_subdirectory(bench)
+# What `cmake --install` and `cpack -G DEB` put on the rig's PC (docs/architecture.md,
+# "Installation, packaging and versions").
+include(cmake/install.cmake)
 
 if(POSITIONER_BUILD_TESTS)
   enable_testing()

@@ -32,8 +32,15 @@ if(studio_sources AND TARGET positioner_session AND TARGET positioner_plots)
   target_include_directories(positioner_studio_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(positioner_studio_lib PUBLIC positioner_session positioner_plots
                         positioner_devices Qt6::Widgets Qt6::Svg PRIVATE positioner_warnings)
+  qt_add_resources(positioner_studio_lib "icons"
+    PREFIX "/icons"
+    BASE "${PROJECT_SOURCE_DIR}/resources/icons"
+    FILES "${PROJECT_SOURCE_DIR}/resources/icons/positioner-studio.svg")
   qt_add_executable(positioner-studio studio/main.cpp)
   target_link_libraries(positioner-studio PRIVATE positioner_studio_lib positioner_warnings)
+  # A build step, not installed: the icon's PNG sizes for the hicolor theme (cmake/install.cmake).
+  qt_add_executable(positioner-icon-tool icon-tool/main.cpp)
+  target_link_libraries(positioner-icon-tool PRIVATE positioner_studio_lib positioner_warnings)
 endif()
 
 # The device emulator: the ELMO drive and the E201 encoder on two pseudo-terminals (docs/architecture.md, "The real rig").

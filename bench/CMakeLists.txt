@@ -2,7 +2,7 @@
 add_library(positioner_bench_support STATIC support/bench_stats.h support/bench_stats.cpp
             support/bare_loop.h support/bare_loop.cpp)
 target_include_directories(positioner_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(positioner_bench_support PRIVATE positioner_warnings)
+target_link_libraries(positioner_bench_support PUBLIC positioner_version PRIVATE positioner_warnings)
 
 # The batch runner's speed and memory: bench/*.cpp -> positioner-bench.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)

@@ -7,8 +7,10 @@
 
 #include "devices/formats/presets.h"
 #include "report.h"
+#include "version/version.h"
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-bench");
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("positioner-bench");
   QCommandLineParser parser;

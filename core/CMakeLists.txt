@@ -40,6 +40,25 @@ find_package(Threads REQUIRED)
 target_link_libraries(positioner_core PUBLIC Threads::Threads)
 set_target_properties(positioner_core PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
+# The name and version every binary reports (core/version/version.h): the project version, and
+# the git commit from a source file cmake/git_commit.cmake writes at configure time and again
+# before every build (rewritten only when the commit changes).
+set(positioner_git_commit_cpp ${CMAKE_BINARY_DIR}/generated/git_commit.cpp)
+set(positioner_git_commit_cmd ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+    -DOUT=${positioner_git_commit_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake)
+execute_process(COMMAND ${positioner_git_commit_cmd})
+add_custom_target(positioner_git_commit COMMAND ${positioner_git_commit_cmd}
+                  BYPRODUCTS ${positioner_git_commit_cpp} VERBATIM)
+add_library(positioner_version STATIC version/version.h version/version.cpp
+            ${positioner_git_commit_cpp})
+add_dependencies(positioner_version positioner_git_commit)
+target_include_directories(positioner_version PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(positioner_version PRIVATE
+                           POSITIONER_PROJECT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(positioner_version PRIVATE positioner_warnings)
+set_target_properties(positioner_version PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+target_link_libraries(positioner_core PUBLIC positioner_version)
+
 # Proof that core links without Qt: an executable with positioner_core as its only library.
 add_executable(positioner_core_qt_free qt_free_check.cpp)
 target_link_libraries(positioner_core_qt_free PRIVATE positioner_core positioner_warnings)

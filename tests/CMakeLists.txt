@@ -47,3 +47,13 @@ endforeach()
 # core/ built and run with positioner_core as its only library (no Qt).
 add_test(NAME core_links_without_qt COMMAND positioner_core_qt_free)
 set_tests_properties(core_links_without_qt PROPERTIES LABELS core)
+
+# The Debian package installed into a scratch root with dpkg -x and run from there
+# (tests/package/test_package.sh; cmake/install.cmake). Alone: ctest -L package.
+find_program(DPKG_DEB_EXECUTABLE dpkg-deb)
+if(DPKG_DEB_EXECUTABLE)
+  add_test(NAME package_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_CPACK_COMMAND}
+                   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+  set_tests_properties(package_install PROPERTIES LABELS package TIMEOUT 600)
+endif()

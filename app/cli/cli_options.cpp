@@ -5,6 +5,7 @@
 
 #include "cli/cli_reader.h"
 #include "cli/cli_requests.h"
+#include "version/version.h"
 
 namespace ps::cli {
 
@@ -147,7 +148,7 @@ ParseOutcome parseCommandLine(const QStringList& arguments, const PresetCatalog&
     if (!parsed) return refused(first.errorText());
     if (first.isSet(QStringLiteral("help"))) return printed(QString::fromLatin1(kGeneralHelp));
     if (first.isSet(QStringLiteral("version")))
-      return printed(QStringLiteral("positioner-cli 0.1.0\n"));
+      return printed(QString::fromStdString(versionLine("positioner-cli")));
     ParseOutcome o;
     o.err = QString::fromLatin1(kGeneralHelp);
     o.exitCode = kExitUsage;

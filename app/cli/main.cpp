@@ -4,11 +4,12 @@
 #include <cstdio>
 
 #include "cli/cli_app.h"
+#include "version/version.h"
 
 int main(int argc, char** argv) {
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName(QStringLiteral("positioner-cli"));
-  QCoreApplication::setApplicationVersion(QStringLiteral("0.1.0"));
+  QCoreApplication::setApplicationVersion(QString::fromStdString(ps::versionText()));
   QTextStream out(stdout);
   QTextStream err(stderr);
   return ps::cli::runCli(QCoreApplication::arguments(), out, err);

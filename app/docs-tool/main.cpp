@@ -7,8 +7,10 @@
 #include <cstdio>
 
 #include "docs-tool/reproduction.h"
+#include "version/version.h"
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-docs");
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   QCommandLineParser parser;

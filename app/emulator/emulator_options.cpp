@@ -5,6 +5,7 @@
 
 #include "devices/formats/presets.h"
 #include "experiment/paper_scenarios.h"
+#include "version/version.h"
 
 namespace ps::emu {
 namespace {
@@ -82,7 +83,9 @@ OptionsResult parseEmulatorOptions(const QStringList& arguments) {
       QStringLiteral("no-wdog-program"),
       QStringLiteral("The drive has no user program WDOG (its drive-side timeout): XQ##WDOG "
                      "fails."));
-  parser.addOptions({help, plant, payload, theta0, seed, noise, echo, noWdog, fault, json});
+  const QCommandLineOption version(QStringLiteral("version"), QStringLiteral("Show the version."));
+  parser.addOptions(
+      {help, version, plant, payload, theta0, seed, noise, echo, noWdog, fault, json});
 
   OptionsResult result;
   if (!parser.parse(arguments)) {
@@ -91,6 +94,10 @@ OptionsResult parseEmulatorOptions(const QStringList& arguments) {
   }
   if (parser.isSet(help)) {
     result.text = parser.helpText().toStdString() + "\nFaults: " + faultNameList() + "\n";
+    return result;
+  }
+  if (parser.isSet(version)) {
+    result.text = versionLine("positioner-emulator");
     return result;
   }
   if (!parser.positionalArguments().isEmpty()) {

@@ -14,6 +14,7 @@
 
 #include "devices/serial_rig.h"
 #include "devices/simulated_rig.h"
+#include "studio/port_list.h"
 
 namespace ps {
 
@@ -177,15 +178,22 @@ QWidget* DevicePanel::buildButtons() {
 }
 
 void DevicePanel::refreshPorts() {
-  const QList<QSerialPortInfo> ports = QSerialPortInfo::availablePorts();
-  for (DeviceRow* row : {&m_drive, &m_encoder}) {
+  QList<FoundPort> found;
+  for (const QSerialPortInfo& p : QSerialPortInfo::availablePorts())
+    found.push_back({p.systemLocation(), p.description()});
+  const QList<PortChoice> choices = portChoices(found);
+  const std::pair<DeviceRow*, PortRole> rows[] = {{&m_drive, PortRole::kDrive},
+                                                  {&m_encoder, PortRole::kEncoder}};
+  for (const auto& [row, role] : rows) {
     row->ports->clear();
-    row->ports->addItem(ports.isEmpty() ? tr("(none found: type the path)")
-                                        : tr("(choose, or type the path)"));
-    for (const QSerialPortInfo& p : ports) {
-      QString label = p.systemLocation();
-      if (!p.description().isEmpty()) label += QStringLiteral(" — ") + p.description();
-      row->ports->addItem(label, p.systemLocation());
+    row->ports->addItem(choices.isEmpty() ? tr("(none found: type the path)")
+                                          : tr("(choose, or type the path)"));
+    for (const PortChoice& choice : choices) {
+      row->ports->addItem(choice.label, choice.location);
+      if (choice.role != role) continue;
+      // The device's stable name (docs/serial-usage.md): preselected, and the path when empty.
+      row->ports->setCurrentIndex(row->ports->count() - 1);
+      if (row->path->text().trimmed().isEmpty()) row->path->setText(choice.location);
     }
   }
 }

@@ -1,6 +1,7 @@
 // positioner-studio: the operator and experiment GUI on the simulated or the serial rig. With
-// --scenario, --move, --identify, --study or the serial ports and --screenshot it runs that one
-// job, saves the window (the wizard for --identify) and quits (docs/screenshots, tests).
+// --scenario, --move, --identify, --study, --about or the serial ports and --screenshot it runs
+// that one job, saves the window (the wizard for --identify, the box for --about) and quits
+// (docs/screenshots, tests).
 #include <QAction>
 #include <QApplication>
 #include <QDockWidget>
@@ -12,6 +13,8 @@
 
 #include "devices/formats/csv_log.h"
 #include "plots/live_plot.h"
+#include "studio/about_dialog.h"
+#include "studio/app_icon.h"
 #include "studio/compare_view.h"
 #include "studio/device_panel.h"
 #include "studio/identify_dialog.h"
@@ -169,7 +172,9 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName(QStringLiteral("PositionerStudio"));
   QApplication::setApplicationName(QStringLiteral("positioner-studio"));
-  QApplication::setApplicationVersion(QString::fromLatin1(ps::kAppVersion));
+  QApplication::setApplicationVersion(QString::fromStdString(ps::versionText()));
+  QApplication::setWindowIcon(ps::appIcon());
+  QGuiApplication::setDesktopFileName(QStringLiteral("positioner-studio"));
   qRegisterMetaType<ps::SessionRun>();
 
   const ps::StudioOptionsOutcome parsed = ps::parseStudioOptions(QApplication::arguments());
@@ -181,13 +186,17 @@ int main(int argc, char** argv) {
   const ps::StudioOptions& options = *parsed.options;
   ps::MainWindow window(options);
   window.show();
-  const bool otherJob =
-      !options.scenario.isEmpty() || options.moveDeg || options.identify || options.studyPlan;
+  const bool otherJob = !options.scenario.isEmpty() || options.moveDeg || options.identify ||
+                        options.studyPlan || options.about;
   if (!options.drivePort.isEmpty() && !startConnect(window, options, !otherJob)) return 1;
   if (!options.scenario.isEmpty() && !startScenario(window, options)) return 1;
   if (options.moveDeg) startMove(window, options);
   if (options.identify && !startIdentify(window, options)) return 1;
   if (options.studyPlan && !startStudy(window, options)) return 1;
+  if (options.about) {
+    QWidget* about = window.showAbout();
+    finishJob(window, options, about);
+  }
   if (!options.screenshotPath.isEmpty()) {
     const int timeoutMs = otherJob ? kJobTimeoutMs : kConnectTimeoutMs;
     QTimer::singleShot(timeoutMs, &window, [otherJob] {

@@ -18,6 +18,7 @@ class QTimer;
 
 namespace ps {
 
+class AboutDialog;
 class CompareView;
 class ControllerPanel;
 class DevicePanel;
@@ -56,6 +57,7 @@ class MainWindow : public QMainWindow {
   void setBusyWait(bool on);  // kDefaultBusyWaitMs before each deadline, or sleep to it
   void showCompareTab();
   void showStudiesTab();
+  AboutDialog* showAbout();  // Help → About Positioner Studio… (one box, kept)
   // A run of a study re-run with its log, added to Runs, selected and overlaid there.
   QString openStudyRun(const Scenario& scenario, const QString& name);
   void showLiveTab();

@@ -10,6 +10,7 @@
 
 #include "plots/live_plot.h"
 #include "plots/plot_export.h"
+#include "studio/about_dialog.h"
 #include "studio/compare_view.h"
 #include "studio/device_panel.h"
 #include "studio/experiment_config.h"
@@ -132,6 +133,19 @@ void MainWindow::buildMenus() {
     dialog->activateWindow();
   });
   identify->setObjectName(QStringLiteral("identifyFrictionAction"));
+
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("&About Positioner Studio…"), this, &MainWindow::showAbout)
+      ->setObjectName(QStringLiteral("aboutAction"));
+}
+
+AboutDialog* MainWindow::showAbout() {
+  auto* dialog = findChild<AboutDialog*>();  // one box, kept
+  if (!dialog) dialog = new AboutDialog(this);
+  dialog->show();
+  dialog->raise();
+  dialog->activateWindow();
+  return dialog;
 }
 
 QString MainWindow::fileDialogAction(QString (MainWindow::*action)(const QString&),

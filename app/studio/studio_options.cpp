@@ -76,6 +76,7 @@ QString check(const QCommandLineParser& p, StudioOptions* o) {
              ")";
   }
   o->identify = p.isSet(QStringLiteral("identify"));
+  o->about = p.isSet(QStringLiteral("about"));
   if (p.isSet(QStringLiteral("study"))) {
     const StudyPlanLoad load =
         loadStudyPlanFile(p.value(QStringLiteral("study")), loadBuiltinPresets().catalog);
@@ -86,11 +87,11 @@ QString check(const QCommandLineParser& p, StudioOptions* o) {
     o->screenshotPath = p.value(QStringLiteral("screenshot"));
     if (!o->screenshotPath.endsWith(QLatin1String(".png"), Qt::CaseInsensitive))
       return QStringLiteral("--screenshot needs a .png file, got '") + o->screenshotPath + "'";
-    if (o->scenario.isEmpty() && !o->moveDeg && !o->identify && !o->studyPlan &&
+    if (o->scenario.isEmpty() && !o->moveDeg && !o->identify && !o->studyPlan && !o->about &&
         o->drivePort.isEmpty())
       return QStringLiteral(
-          "--screenshot needs --scenario, --move, --identify, --study or --drive-port and "
-          "--encoder-port (what to show)");
+          "--screenshot needs --scenario, --move, --identify, --study, --about or --drive-port "
+          "and --encoder-port (what to show)");
     if (const QString why = checkWritable(o->screenshotPath); !why.isEmpty()) return why;
     o->useSettings = false;
   }
@@ -100,6 +101,9 @@ QString check(const QCommandLineParser& p, StudioOptions* o) {
     return QStringLiteral("--identify cannot be combined with --scenario or --move");
   if (o->studyPlan && (!o->scenario.isEmpty() || o->moveDeg || o->identify))
     return QStringLiteral("--study cannot be combined with --scenario, --move or --identify");
+  if (o->about && (!o->scenario.isEmpty() || o->moveDeg || o->identify || o->studyPlan ||
+                   !o->drivePort.isEmpty()))
+    return QStringLiteral("--about cannot be combined with another job");
   if (p.isSet(QStringLiteral("no-settings"))) o->useSettings = false;
   return {};
 }
@@ -123,6 +127,8 @@ StudioOptionsOutcome parseStudioOptions(const QStringList& arguments) {
       {QStringLiteral("study"),
        QStringLiteral("Run the study plan FILE (JSON, docs/studies.md) in the Studies tab."),
        QStringLiteral("file")},
+      {QStringLiteral("about"),
+       QStringLiteral("Open Help > About (with --screenshot: save the box and quit).")},
       {QStringLiteral("record"), QStringLiteral("Record each move for S seconds."),
        QStringLiteral("s")},
       {QStringLiteral("drive-port"),
@@ -154,7 +160,7 @@ StudioOptionsOutcome parseStudioOptions(const QStringList& arguments) {
     return outcome;
   }
   if (p.isSet(version)) {
-    outcome.out = QStringLiteral("positioner-studio ") + kAppVersion + '\n';
+    outcome.out = QString::fromStdString(versionLine("positioner-studio"));
     return outcome;
   }
   StudioOptions options;

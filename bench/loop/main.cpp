@@ -21,6 +21,7 @@
 #include "session/session.h"
 #include "session_memory.h"
 #include "study_responsiveness.h"
+#include "version/version.h"
 
 namespace {
 
@@ -73,6 +74,7 @@ Options parse(const QApplication& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-loop-bench");
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   const Options options = parse(app);

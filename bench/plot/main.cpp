@@ -19,6 +19,7 @@
 #include "plots/plot_export.h"
 #include "plots/trace_buffer.h"
 #include "synthetic_session.h"
+#include "version/version.h"
 
 namespace {
 
@@ -204,6 +205,7 @@ QString screenshot(const QString& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-plot-bench");
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);

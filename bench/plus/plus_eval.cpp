@@ -31,6 +31,7 @@
 #include "experiment/runner.h"
 #include "experiment/spread.h"
 #include "model/payload.h"
+#include "version/version.h"
 
 namespace {
 
@@ -150,6 +151,7 @@ std::string seconds(const std::vector<double>& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-plus-eval");
   std::string set = "heldout";
   int seeds = -1;
   unsigned threads = 0;

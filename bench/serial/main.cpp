@@ -17,6 +17,7 @@
 #include "recording_rig.h"
 #include "session/session.h"
 #include "soak.h"
+#include "version/version.h"
 
 namespace {
 
@@ -26,6 +27,7 @@ double wireMs(int chars, double baud) { return chars * 10.0 / baud * 1000.0; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-serial-bench");
   QCoreApplication app(argc, argv);
   QCommandLineParser parser;
   parser.setApplicationDescription(QStringLiteral("Serial-path latency and jitter bench."));

@@ -22,6 +22,7 @@
 #include "devices/formats/presets.h"
 #include "devices/formats/study_plan.h"
 #include "experiment/study.h"
+#include "version/version.h"
 
 namespace {
 
@@ -187,6 +188,7 @@ void measureMemory(const ps::PaperSetup& setup, unsigned threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner-study-bench");
   QCoreApplication app(argc, argv);
   const QStringList args = QCoreApplication::arguments();
   const int repeat = optionValue(args, "--repeat", 3);

@@ -36,16 +36,6 @@ std::string cpuModel() {
   return "unknown";
 }
 
-std::string compilerName() {
-#if defined(__clang__)
-  return std::string("clang ") + __clang_version__;
-#elif defined(__GNUC__)
-  return std::string("GCC ") + __VERSION__;
-#else
-  return "unknown";
-#endif
-}
-
 LinearFit fitLine(const std::vector<std::pair<double, double>>& points) {
   double mx = 0.0, my = 0.0;
   for (const auto& [x, y] : points) {

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "version/version.h"
+
 namespace ps::bench {
 
 struct Stats {
@@ -31,7 +33,7 @@ double wallS(Fn&& fn) {
 
 [[nodiscard]] long long residentBytes();  // VmRSS of this process, -1 when unknown
 [[nodiscard]] std::string cpuModel();
-[[nodiscard]] std::string compilerName();
+using ps::compilerName;  // core/version/version.h
 
 struct LinearFit {
   double slope = 0.0;

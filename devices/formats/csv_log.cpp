@@ -167,7 +167,8 @@ std::pair<QString, QString> driveTimeoutHeaderEntry(const SerialSettings& serial
 
 CsvHeader settingsCsvHeader(const Scenario& scenario, const CsvLogInfo& info) {
   HeaderBuilder h;
-  h.add("app", QString::fromLatin1(kAppName) + QLatin1Char(' ') + QLatin1String(kAppVersion));
+  h.add("app",
+        QString::fromLatin1(kAppName) + QLatin1Char(' ') + QString::fromStdString(versionText()));
   h.add("start_time_utc", info.startUtc.toUTC().toString(Qt::ISODateWithMs));
   if (!info.command.isEmpty()) h.add("command", info.command);
   for (const auto& [key, value] : info.rig) h.add(key, value);

@@ -17,11 +17,9 @@
 
 #include "devices/serial_settings.h"
 #include "experiment/runner.h"
+#include "version/version.h"
 
 namespace ps {
-
-inline constexpr char kAppName[] = "Positioner Studio";
-inline constexpr char kAppVersion[] = "0.1.0";  // PROJECT_VERSION in the top CMakeLists.txt
 
 // The column row, exactly (docs/architecture.md, "Logs": t, θ_true, θ_meas, ω_meas, θ_d, φ, σ, u,
 // s).

@@ -52,7 +52,8 @@ Header settingsHeader(const IdentificationSetup& q, const QDateTime& startUtc) {
   QStringList velocities;
   for (double v : s.velocitiesDegS) velocities << num(v);
   Header h = {
-      {"app", QString::fromLatin1(kAppName) + QLatin1Char(' ') + QLatin1String(kAppVersion)},
+      {"app",
+       QString::fromLatin1(kAppName) + QLatin1Char(' ') + QString::fromStdString(versionText())},
       {"start_time_utc", startUtc.toString(Qt::ISODateWithMs)},
       {"command", q.command},
       {"procedure", "velocity sweep, Section IV-A; gravity compensation off"},
