@@ -13,6 +13,7 @@
 #include "test_support.h"
 
 #include "control/controller.h"
+#include "version/version.h"
 
 namespace {
 
@@ -92,6 +93,7 @@ class TestCli : public QObject {
   void tuningMessageIsExact();
   void assumption1MessageComesFromTheGains();
   void noCommandPrintsUsage();
+  void versionIsOneLine();
   void helpWorks_data();
   void helpWorks();
   void runJsonHasEveryField_data();
@@ -207,6 +209,20 @@ void TestCli::noCommandPrintsUsage() {
   QVERIFY(r.out.isEmpty());
   QVERIFY2(r.err.contains("Usage: positioner-cli"), qPrintable(r.err));
   QVERIFY(r.err.contains("run") && r.err.contains("compare"));
+}
+
+// `--version`: "positioner-cli 0.1.0 (git …)" on stdout, exit 0; the emulator's the same way.
+void TestCli::versionIsOneLine() {
+  const std::pair<const char*, const char*> programs[] = {
+      {POSITIONER_CLI, "positioner-cli"}, {POSITIONER_EMULATOR, "positioner-emulator"}};
+  for (const auto& [path, name] : programs) {
+    const CliResult r = ps::test::runProcess(QString::fromLocal8Bit(path), {"--version"});
+    QCOMPARE(r.exitCode, 0);
+    QVERIFY(r.err.isEmpty());
+    QCOMPARE(r.out, QString::fromStdString(ps::versionLine(name)));
+  }
+  const CliResult help = cli({"--help"});
+  QVERIFY(help.out.contains("--version"));
 }
 
 void TestCli::helpWorks_data() {

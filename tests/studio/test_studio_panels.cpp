@@ -18,6 +18,7 @@
 #include "studio/plant_panel.h"
 #include "studio/studio_options.h"
 #include "test_support.h"
+#include "version/version.h"
 #include "widget_support.h"
 
 Q_DECLARE_METATYPE(ps::ControllerKind)
@@ -494,6 +495,8 @@ void TestStudioPanels::studioOptions_data() {
                                  << "--study: /nonexistent/plan.json";
   QTest::newRow("study and scenario")
       << QStringList{"--study", plan, "--scenario", "fig8"} << 2 << "--study cannot";
+  QTest::newRow("about screenshot") << QStringList{"--about", "--screenshot", png} << -1 << "";
+  QTest::newRow("about and move") << QStringList{"--about", "--move", "0"} << 2 << "--about cannot";
 }
 
 void TestStudioPanels::studioOptionsKeepPortsAndIdentify() {
@@ -508,8 +511,14 @@ void TestStudioPanels::studioOptionsKeepPortsAndIdentify() {
   const ps::StudioOptionsOutcome none = ps::parseStudioOptions({"positioner-studio"});
   QVERIFY(none.options->drivePort.isEmpty() && !none.options->identify);
   const ps::StudioOptionsOutcome help = ps::parseStudioOptions({"positioner-studio", "--help"});
-  for (const char* option : {"--drive-port", "--encoder-port", "--identify", "--screenshot"})
+  for (const char* option :
+       {"--drive-port", "--encoder-port", "--identify", "--screenshot", "--about", "--version"})
     QVERIFY2(help.out.contains(option), option);
+  const ps::StudioOptionsOutcome version =
+      ps::parseStudioOptions({"positioner-studio", "--version"});
+  QVERIFY(!version.options);
+  QCOMPARE(version.exitCode, 0);
+  QCOMPARE(version.out, QString::fromStdString(ps::versionLine("positioner-studio")));
 }
 
 void TestStudioPanels::studioOptions() {
