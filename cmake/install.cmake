@@ -83,13 +83,12 @@ set(CPACK_PACKAGE_VENDOR "Positioner Studio")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "operator and experiment GUI and CLI of a single-axis positioner")
 set(CPACK_DEBIAN_PACKAGE_DESCRIPTION
-    "Drive and study a single-axis positioner with the switching PID of Lorigiola et al.\n\
- Positioner Studio runs the switching PID controller and its baselines (PID, cascade and\n\
- reset PID) on a simulated rig or on the real one (an ELMO drive and an E201-9B encoder over\n\
- serial ports): live plots, controller comparisons, studies over many runs and friction\n\
- identification, as a GUI (positioner-studio) and a CLI (positioner-cli), with a device\n\
- emulator (positioner-emulator). The udev rule for stable port names is shipped in\n\
- /usr/share/positioner-studio/udev and not activated.")
+    "Positioner Studio runs the switching PID of Lorigiola et al. and its baselines (PID,\n\
+cascade and reset PID) on a simulated rig or on the real one (an ELMO drive and an E201-9B\n\
+encoder over serial ports): live plots, controller comparisons, studies over many runs and\n\
+friction identification, as a GUI (positioner-studio) and a CLI (positioner-cli), with a\n\
+device emulator (positioner-emulator). The udev rule for stable port names is shipped in\n\
+/usr/share/positioner-studio/udev, not activated.")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "Positioner Studio maintainers <positioner-studio@localhost>")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)

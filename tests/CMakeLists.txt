@@ -1,6 +1,7 @@
 # QtTest suites, one executable per file, labelled by folder: tests/<label>/test_*.cpp. The
 # folders mirror the sources (core/, devices/ with its codecs and formats, session/, plots/,
-# studio/); cli/ holds the suites that run the positioner-cli binary.
+# studio/); cli/ holds the suites that run the positioner-cli binary; package/ the Debian
+# package's test (at the end).
 # CLI tests find the binary through POSITIONER_CLI.
 foreach(label core paper devices cli session plots studio)
   file(GLOB suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
