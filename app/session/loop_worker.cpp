@@ -196,6 +196,7 @@ void LoopWorker::engageEmergencyStop() {
             RunFault{QStringLiteral("host"), QStringLiteral("estop"),
                      QStringLiteral("emergency stop: current zero, motor off"), 0.0});
   halt(QStringLiteral("emergency stop"), true);
+  m_liveLog.appendEvent(QStringLiteral("estop host: emergency stop: current zero, motor off"));
   flushLiveLogNow();
   if (!wasLatched)
     say("warning", QStringLiteral("emergency stop: current zero, motor off; latched until reset"));
@@ -210,13 +211,18 @@ void LoopWorker::watchRigState() {
       state == RigState::kFaulted ? QString::fromStdString(m_rig->faultText()) : QString();
   if (state == RigState::kFaulted) {
     const std::optional<RigFault> fault = m_rig->fault();
-    finishRun(QStringLiteral("fault: ") + m_faultText,
-              fault ? RunFault{QString::fromStdString(fault->device),
-                               QString::fromStdString(fault->kind), m_faultText, 0.0}
-                    : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0});
+    finishRun(
+        QStringLiteral("fault: ") + m_faultText,
+        fault ? RunFault{QString::fromStdString(fault->device), QString::fromStdString(fault->kind),
+                         m_faultText, 0.0, fault->hostStallMs}
+              : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0});
     halt(QStringLiteral("fault: ") + m_faultText);
     m_rig->disable();
     say("error", QStringLiteral("rig fault: ") + m_faultText);
+    m_liveLog.appendEvent(QStringLiteral("fault %1 %2: %3")
+                              .arg(fault ? QString::fromStdString(fault->device) : "rig",
+                                   fault ? QString::fromStdString(fault->kind) : "fault",
+                                   m_faultText));
     flushLiveLogNow();  // every row up to the fault on disk, not within the next second
   } else if (previous == RigState::kEnabled) {
     finishRun(QStringLiteral("motor disabled"));
