@@ -509,11 +509,14 @@ class TestSession : public QObject {
     const ps::SessionRun run = runAt(runs, 0);
     QFile file(f.session.liveLogPath());
     QVERIFY(file.open(QIODevice::ReadOnly));
-    const QStringList lines = QString::fromUtf8(file.readAll()).split(QStringLiteral("\r\n"));
+    // Rows end in CRLF, the event lines among them (`# event: …`, the fault) in LF.
+    QStringList lines = QString::fromUtf8(file.readAll()).split(QLatin1Char('\n'));
+    for (QString& line : lines)
+      if (line.endsWith(QLatin1Char('\r'))) line.chop(1);
     const qsizetype columns = lines.indexOf(QString::fromLatin1(ps::kCsvColumns));
     QVERIFY(columns > 0);
     QStringList rows = lines.mid(columns + 1);
-    rows.removeAll(QString());
+    rows.removeIf([](const QString& row) { return row.isEmpty() || row.startsWith('#'); });
     QVERIFY2(rows.size() >= static_cast<qsizetype>(run.result.log.size()),
              qPrintable(QStringLiteral("%1 rows on disk, %2 in the run")
                             .arg(rows.size())
