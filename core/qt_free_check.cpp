@@ -5,8 +5,10 @@
 
 #include "experiment/paper_scenarios.h"
 #include "experiment/runner.h"
+#include "version/version.h"
 
-int main() {
+int main(int argc, char** argv) {
+  if (ps::isVersionRequest(argc, argv)) return ps::printVersion("positioner_core_qt_free");
   ps::PaperSetup setup;
   setup.durationS = 1.0;
   const ps::Scenario scenario =

@@ -1,7 +1,8 @@
 #pragma once
 // Which rig the session runs: the simulation, or the real rig over two serial ports
 // (docs/architecture.md, "The real rig"). For the serial rig: per device a pick list of the ports
-// QSerialPortInfo lists and a path field (ptys such as /dev/pts/3 are not listed: type them), the
+// QSerialPortInfo lists, the udev rule's stable names first and preselected (studio/port_list.h,
+// docs/serial-usage.md), and a path field (ptys such as /dev/pts/3 are not listed: type them), the
 // baud rates (Table I / II defaults) and the fault bounds (watchdog, encoder bad polls, drive
 // silence); Connect, Disconnect, Clear fault, Reconnect; the status each device reports through the
 // loop (open, drive version, last IQ, encoder latency, last problem) and the fault text.
