@@ -1,6 +1,7 @@
 # QtTest suites, one executable per file, labelled by folder: tests/<label>/test_*.cpp. The
 # folders mirror the sources (core/, devices/ with its codecs and formats, session/, plots/,
-# studio/); cli/ holds the suites that run the positioner-cli binary.
+# studio/); cli/ holds the suites that run the positioner-cli binary; package/ the Debian
+# package's test (at the end).
 # CLI tests find the binary through POSITIONER_CLI.
 foreach(label core paper devices cli session plots studio)
   file(GLOB suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
@@ -47,3 +48,13 @@ endforeach()
 # core/ built and run with positioner_core as its only library (no Qt).
 add_test(NAME core_links_without_qt COMMAND positioner_core_qt_free)
 set_tests_properties(core_links_without_qt PROPERTIES LABELS core)
+
+# The Debian package installed into a scratch root with dpkg -x and run from there
+# (tests/package/test_package.sh; cmake/install.cmake). Alone: ctest -L package.
+find_program(DPKG_DEB_EXECUTABLE dpkg-deb)
+if(DPKG_DEB_EXECUTABLE)
+  add_test(NAME package_install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/test_package.sh ${CMAKE_CPACK_COMMAND}
+                   ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+  set_tests_properties(package_install PROPERTIES LABELS package TIMEOUT 600)
+endif()
