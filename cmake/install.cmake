@@ -89,7 +89,11 @@ encoder over serial ports): live plots, controller comparisons, studies over man
 friction identification, as a GUI (positioner-studio) and a CLI (positioner-cli), with a\n\
 device emulator (positioner-emulator). The udev rule for stable port names is shipped in\n\
 /usr/share/positioner-studio/udev, not activated.")
-set(CPACK_DEBIAN_PACKAGE_MAINTAINER "Positioner Studio maintainers <positioner-studio@localhost>")
+# Debian requires a Maintainer; the lab that builds the package for its PC is the one to ask:
+# cmake -DPOSITIONER_PACKAGE_MAINTAINER="Lab name <admin@lab.example>" (docs/architecture.md).
+set(POSITIONER_PACKAGE_MAINTAINER "Positioner Studio maintainers <positioner-studio@localhost>"
+    CACHE STRING "The Debian package's Maintainer field: who looks after this installation")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${POSITIONER_PACKAGE_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
