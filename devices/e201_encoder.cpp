@@ -92,6 +92,8 @@ EncoderPoll E201Encoder::poll() {
       const E201Reply& reply = replies.front();
       out.latencyMs = millis(Clock::now() - start);
       out.frame = reply.frame;
+      if (reply.status == E201Status::kNotConnected)
+        return fail(EncoderPoll::Result::kNotConnected, reply.message);
       if (!reply.ok()) return fail(EncoderPoll::Result::kBadFrame, reply.message);
       out.result = EncoderPoll::Result::kOk;
       out.angleDeg = angleDeg(reply.frame.position, m_codec.layout().positionBits);

@@ -17,17 +17,20 @@ namespace ps {
 
 struct EncoderPoll {
   enum class Result {
-    kOk,         // a valid frame: angleDeg holds the output-shaft angle
-    kNoReply,    // nothing within the reply timeout
-    kPartial,    // bytes but no line end within the reply timeout
-    kBadFrame,   // a line that does not validate (length, hex, CRC, the error bit)
+    kOk,        // a valid frame: angleDeg holds the output-shaft angle
+    kNoReply,   // nothing within the reply timeout
+    kPartial,   // bytes but no line end within the reply timeout
+    kBadFrame,  // a line that does not validate (length, hex, CRC, the error bit)
+    // The interface answered "Encoder BiSS timeout error": its link works, the encoder head on
+    // its BiSS side does not answer (unplugged, unpowered, a broken cable).
+    kNotConnected,
     kPortError,  // the port failed or closed (a hang-up)
   };
   Result result = Result::kNoReply;
   BissFrame frame;         // kOk, and kBadFrame when the line decoded (CRC, error bit)
   double angleDeg = 0.0;   // kOk: position·360/2^bits wrapped into (−180, 180]
   std::string problem;     // not kOk: what went wrong, for an operator (without the path)
-  double latencyMs = 0.0;  // '4' written → the line end parsed (kOk, kBadFrame)
+  double latencyMs = 0.0;  // '4' written → the line end parsed (kOk, kBadFrame, kNotConnected)
   std::chrono::steady_clock::time_point requestedAt;  // when '4' was written: the frame's time
   // The answer to the previous poll, when that poll timed out and its frame (valid) came in
   // before this one: late, not missing.

@@ -10,7 +10,8 @@
 //            latched (the drive latched a fault: MF's text), timeout (its program WDOG switched the
 //            motor off: no heartbeat within driveTimeoutMs)
 //   encoder: no_reply, partial (bytes without a line end), bad_frame (length, hex, CRC, the
-//            error bit), port, frozen (the frozen-encoder test)
+//            error bit), not_connected (the E201 answered "Encoder BiSS timeout error": its
+//            encoder head does not answer), port, frozen (the frozen-encoder test)
 //   loop:    watchdog (the control loop did not command the drive within watchdogPeriods)
 //   host:    estop (the emergency stop: the operator, or SIGINT/SIGTERM of the CLI)
 //   rig:     fault (a rig without structured faults)

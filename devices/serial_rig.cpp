@@ -78,11 +78,19 @@ std::string encoderFaultKind(EncoderPoll::Result result) {
       return "partial";
     case EncoderPoll::Result::kBadFrame:
       return "bad_frame";
+    case EncoderPoll::Result::kNotConnected:
+      return "not_connected";
     case EncoderPoll::Result::kPortError:
     case EncoderPoll::Result::kOk:
       break;
   }
   return "port";
+}
+
+// A poll that brought a reply without a position: an invalid frame, or the interface saying the
+// encoder head does not answer. Both count in the bad-frame run (encoder.maxBadFrames).
+bool isBadReply(EncoderPoll::Result result) {
+  return result == EncoderPoll::Result::kBadFrame || result == EncoderPoll::Result::kNotConnected;
 }
 
 }  // namespace
@@ -115,6 +123,8 @@ std::string SerialRig::connect() {
   if (!first.ok()) {
     m_drive.close();
     m_encoder.close();
+    if (first.result == EncoderPoll::Result::kNotConnected)  // the port is the encoder's
+      return first.problem + " on " + m_settings.encoder.path;
     return "encoder: no valid frame from " + m_settings.encoder.path + " (" + first.problem +
            "); is this the encoder's port?";
   }
@@ -312,10 +322,9 @@ void SerialRig::checkFrozen(std::uint64_t position, Clock::time_point at) {
 
 std::string SerialRig::encoderFaultText(const EncoderPoll& poll) const {
   const std::string& path = m_settings.encoder.path;
-  const std::string inARow =
-      " (" +
-      std::to_string(poll.result == EncoderPoll::Result::kBadFrame ? m_badFrames : m_missedPolls) +
-      " polls in a row)";
+  const std::string inARow = " (" +
+                             std::to_string(isBadReply(poll.result) ? m_badFrames : m_missedPolls) +
+                             " polls in a row)";
   switch (poll.result) {
     case EncoderPoll::Result::kNoReply:
       return "encoder: no reply for " +
@@ -325,6 +334,8 @@ std::string SerialRig::encoderFaultText(const EncoderPoll& poll) const {
       return "encoder: " + poll.problem + inARow + " on " + path;
     case EncoderPoll::Result::kBadFrame:
       return poll.problem + inARow + " on " + path;
+    case EncoderPoll::Result::kNotConnected:  // E201Codec::kNotConnectedMessage
+      return poll.problem + " on " + path;
     case EncoderPoll::Result::kPortError:
     case EncoderPoll::Result::kOk:
       break;
@@ -343,9 +354,9 @@ std::optional<RigReading> SerialRig::read() {
     m_missedPolls = 0;  // the previous poll was answered after all
   }
   if (!m_lastPoll.ok()) {
-    ++(m_lastPoll.result == EncoderPoll::Result::kBadFrame ? m_badFrames : m_missedPolls);
+    ++(isBadReply(m_lastPoll.result) ? m_badFrames : m_missedPolls);
     m_longestGap = std::max(m_longestGap, m_missedPolls);
-    if (m_lastPoll.result != EncoderPoll::Result::kBadFrame) m_badFrames = 0;
+    if (!isBadReply(m_lastPoll.result)) m_badFrames = 0;
     if (m_lastPoll.result == EncoderPoll::Result::kPortError ||
         m_missedPolls >= m_settings.encoder.maxBadPolls ||
         m_badFrames >= m_settings.encoder.maxBadFrames)

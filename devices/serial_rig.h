@@ -113,7 +113,7 @@ class SerialRig : public Rig {
   Clock::time_point m_previousAt;  // when the last good frame was requested
   int m_badPolls = 0;     // polls without a used frame since the last one (the velocity's span)
   int m_missedPolls = 0;  // of them in a row: no frame in time nor late
-  int m_badFrames = 0;    // of them in a row: an invalid frame
+  int m_badFrames = 0;    // of them in a row: an invalid frame, or the not-connected answer
   std::uint64_t m_lateFrames = 0;
   int m_longestGap = 0;
   double m_omegaDegS = 0.0;

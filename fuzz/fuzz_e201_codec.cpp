@@ -44,6 +44,7 @@ void checkReply(const E201Reply& r, const BissLayout& layout) {
                        r.status == E201Status::kErrorBit;
   check(r.ok() == r.message.empty());
   check(r.line.size() <= E201Codec::kMaxLineBytes);
+  check((r.status == E201Status::kNotConnected) == (r.line == E201Codec::kNotConnectedLine));
   if (!decoded) return;
   check(r.line.size() == 16);
   check(r.frame.position < (std::uint64_t{1} << layout.positionBits));

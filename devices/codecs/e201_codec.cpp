@@ -154,6 +154,11 @@ BissFrame E201Codec::decodeFrame(std::uint64_t raw, const BissLayout& layout) {
 E201Reply E201Codec::decodeLine(std::string_view line, const BissLayout& layout) {
   E201Reply reply;
   reply.line = std::string(line.substr(0, kMaxLineBytes));
+  if (line == kNotConnectedLine) {  // 26 characters: not to be taken for a bad length
+    reply.status = E201Status::kNotConnected;
+    reply.message = std::string(kNotConnectedMessage);
+    return reply;
+  }
   if (line.size() != static_cast<std::size_t>(kFrameHexDigits)) {
     reply.status = E201Status::kBadLength;
     reply.message = "encoder: expected a frame of 16 hex digits, got " +

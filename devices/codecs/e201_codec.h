@@ -4,8 +4,12 @@
 // The real rig).
 //
 // Protocol: the host sends the poll byte '4'; the interface answers with the 64-bit BiSS frame
-// as 16 ASCII hex characters and a line end (CR LF expected; LF alone or CR alone accepted).
-// The frame is read most significant bit first. Bit layout and polarity are not documented by
+// as 16 ASCII hex characters and a line end. RLS's data sheet (E201D01_10) gives the line as 17
+// bytes, the digits and CR alone; CR LF, LF and LF CR are accepted as well, and the LF of a
+// CR LF that arrives with the next read is an empty line, skipped (docs/serial-rig.md). With no
+// encoder head on its BiSS side the interface answers the line "Encoder BiSS timeout error"
+// instead (the data sheet): E201Status::kNotConnected. The frame is read most significant bit
+// first. Bit layout and polarity are not documented by
 // the interface itself; the defaults below follow third-party code and must be checked on the
 // rig (they are all configurable):
 //  - a public Python test platform for the E201 (e201_test_platform, class E201B,
@@ -54,12 +58,13 @@ struct BissFrame {
 };
 
 enum class E201Status {
-  kOk,           // valid frame (check frame.warning)
-  kBadLength,    // the line is not 16 characters
-  kNonHex,       // a character outside 0-9 A-F a-f
-  kCrcMismatch,  // well-formed, but the CRC does not match: do not use the position
-  kErrorBit,     // valid CRC, the encoder flags an error: do not use the position
-  kOverflow,     // more than kMaxLineBytes without a line end: discarded up to the line end
+  kOk,            // valid frame (check frame.warning)
+  kBadLength,     // the line is not 16 characters
+  kNonHex,        // a character outside 0-9 A-F a-f
+  kCrcMismatch,   // well-formed, but the CRC does not match: do not use the position
+  kErrorBit,      // valid CRC, the encoder flags an error: do not use the position
+  kOverflow,      // more than kMaxLineBytes without a line end: discarded up to the line end
+  kNotConnected,  // the line kNotConnectedLine: the interface gets no answer from the encoder
 };
 
 struct E201Reply {
@@ -76,6 +81,11 @@ class E201Codec {
   static constexpr char kPollByte = '4';
   static constexpr int kFrameHexDigits = 16;
   static constexpr std::size_t kMaxLineBytes = 64;  // bounded buffer: 4× the frame
+  // The interface's answer to a poll while no encoder head answers on its BiSS side.
+  static constexpr std::string_view kNotConnectedLine = "Encoder BiSS timeout error";
+  static constexpr std::string_view kNotConnectedMessage =
+      "encoder not connected (the E201 answered \"Encoder BiSS timeout error\": the encoder "
+      "head is not answering its interface)";
 
   // The layout must validate (else the default layout is used and layoutError() says why).
   explicit E201Codec(BissLayout layout = {});
@@ -91,11 +101,12 @@ class E201Codec {
 
   // Validates and decodes one line (no line end).
   [[nodiscard]] static E201Reply decodeLine(std::string_view line, const BissLayout& layout);
-  // Encoder side (emulator, tests): the 16 hex digits plus lineEnd, with a correct CRC (or a
-  // deliberately wrong one when corruptCrc). position is reduced to positionBits.
+  // Encoder side (emulator, tests): the 16 hex digits plus lineEnd (CR, as the data sheet's
+  // line, unless told), with a correct CRC (or a deliberately wrong one when corruptCrc).
+  // position is reduced to positionBits.
   [[nodiscard]] static std::string buildLine(std::uint64_t position, bool error, bool warning,
                                              const BissLayout& layout,
-                                             std::string_view lineEnd = "\r\n",
+                                             std::string_view lineEnd = "\r",
                                              bool corruptCrc = false);
   [[nodiscard]] static std::uint64_t buildFrame(std::uint64_t position, bool error, bool warning,
                                                 const BissLayout& layout, bool corruptCrc = false);

@@ -1,7 +1,9 @@
 // The E201-9B BiSS-C codec (docs/architecture.md, The real rig): the poll byte, the incremental
-// line reader over recorded byte streams (CR LF, LF, CR; split, merged, byte at a time),
-// validation, the 6-bit CRC against a reference written here from the polynomial's definition,
-// decoding and the frame builder, every error path and the buffer bound.
+// line reader over recorded byte streams (CR LF, LF, CR; split, merged, byte at a time), the
+// data sheet's worked example on its 17-byte CR line, the LF of a CR LF in the next read, the
+// interface's "Encoder BiSS timeout error", validation, the 6-bit CRC against a reference written
+// here from the polynomial's definition, decoding and the frame builder, every error path and
+// the buffer bound.
 #include <QtTest>
 
 #include <random>
@@ -44,6 +46,26 @@ std::vector<E201Reply> feedAll(E201Codec& codec, const std::string& stream, size
 
 // Three frames as the interface sends them, merged in one stream (positions 0x12345, 0, max).
 const std::string kRecorded = "12345CD000000000\r\n00000FA000000000\r\nFFFFFCB000000000\r\n";
+
+// The worked example of RLS's data sheet E201D01_10, as the issue quotes it: the line
+// `c004c9ba71753000` reads position 0x19374E2, status 0x03 and CRC 0x2A (x^6 + x + 1, sent
+// inverted) with 26 position bits and 2 status bits. In the frame they sit 15 bits below its
+// top (bits 48..23, the status bits 22..21, the CRC 20..15), the CRC covering the 28 bits of
+// position and status: the layout BissLayout expresses with these offsets.
+constexpr char kDataSheetLine[] = "c004c9ba71753000";
+BissLayout dataSheetLayout() {
+  BissLayout layout;
+  layout.positionBits = 26;
+  layout.positionOffset = 15;
+  layout.errorBitOffset = 41;
+  layout.warningBitOffset = 42;
+  layout.crcOffset = 43;
+  layout.crcCoveredOffset = 15;
+  layout.crcCoveredBits = 28;
+  return layout;
+}
+
+const std::string kNotConnected(E201Codec::kNotConnectedLine);
 
 }  // namespace
 
@@ -96,7 +118,88 @@ class TestE201Codec : public QObject {
     QCOMPARE(referenceCrc6(0x48D17, 22) ^ 0x3Fu, 0x0Du);
     QCOMPARE(reply.frame.angleDeg, 0x12345 / 1048576.0 * 360.0);
     QCOMPARE(E201Codec::buildLine(0x12345, false, false, BissLayout{}),
+             std::string("12345CD000000000\r"));  // CR alone by default, as the data sheet's line
+    QCOMPARE(E201Codec::buildLine(0x12345, false, false, BissLayout{}, "\r\n"),
              std::string("12345CD000000000\r\n"));
+  }
+
+  // The data sheet's example on the line the interface sends: 16 digits and CR, 17 bytes.
+  void decodesTheDataSheetExampleOnItsSeventeenByteLine() {
+    const BissLayout layout = dataSheetLayout();
+    QCOMPARE(layout.validate(), std::string());
+    const std::string line = std::string(kDataSheetLine) + "\r";
+    QCOMPARE(line.size(), std::size_t(17));
+    E201Codec codec(layout);
+    const std::vector<E201Reply> replies = codec.feed(line);
+    QCOMPARE(replies.size(), std::size_t(1));
+    const E201Reply& reply = replies.front();
+    QVERIFY2(reply.ok(), reply.message.c_str());
+    QCOMPARE(reply.line, std::string(kDataSheetLine));
+    QCOMPARE(reply.frame.position, std::uint64_t{0x19374E2});
+    QCOMPARE((reply.frame.raw >> 21) & 3U, std::uint64_t{0x03});  // status: nE = nW = 1
+    QVERIFY(!reply.frame.error);
+    QVERIFY(!reply.frame.warning);
+    QCOMPARE(uint(reply.frame.crcReceived), 0x2Au);
+    QCOMPARE(uint(reply.frame.crcExpected), 0x2Au);
+    QCOMPARE(referenceCrc6((std::uint64_t{0x19374E2} << 2) | 0x03U, 28) ^ 0x3Fu, 0x2Au);
+    QCOMPARE(codec.bufferedBytes(), std::size_t(0));
+    // The same frame with CR LF, and the builder gives the data sheet's frame back.
+    const std::vector<E201Reply> crlf = codec.feed(std::string(kDataSheetLine) + "\r\n");
+    QCOMPARE(crlf.size(), std::size_t(1));
+    QVERIFY(crlf.front().ok());
+    QCOMPARE(crlf.front().frame.position, std::uint64_t{0x19374E2});
+    const std::uint64_t fields = ((std::uint64_t{1} << 34) - 1U) << 15;  // bits 48..15
+    QCOMPARE(E201Codec::buildFrame(0x19374E2, false, false, layout), reply.frame.raw & fields);
+  }
+
+  // CR LF from the interface, its LF in the next read (the poll returned at the CR): an empty
+  // line, neither a reply nor garbage in front of the next frame.
+  void lfOfCrLfInTheNextReadIsNoLine() {
+    E201Codec codec;
+    const std::string frame = "12345CD000000000";
+    QCOMPARE(codec.feed(frame + "\r").size(), std::size_t(1));
+    QCOMPARE(codec.bufferedBytes(), std::size_t(0));
+    const std::vector<E201Reply> next = codec.feed("\n" + frame + "\r");
+    QCOMPARE(next.size(), std::size_t(1));
+    QVERIFY2(next.front().ok(), next.front().message.c_str());
+    QCOMPARE(next.front().line, frame);
+    QVERIFY(codec.feed("\n").empty());  // alone in a read: nothing either
+    QCOMPARE(codec.bufferedBytes(), std::size_t(0));
+  }
+
+  void recognisesTheNotConnectedAnswer_data() {
+    QTest::addColumn<QByteArray>("end");
+    QTest::addColumn<int>("cut");  // first read's length; the rest comes in a second read
+    QTest::newRow("CR, whole") << QByteArray("\r") << 0;
+    QTest::newRow("CR LF, whole") << QByteArray("\r\n") << 0;
+    QTest::newRow("CR, in two reads") << QByteArray("\r") << 13;
+    QTest::newRow("CR LF, cut before LF") << QByteArray("\r\n") << 27;
+    QTest::newRow("CR LF, cut in the text") << QByteArray("\r\n") << 8;
+  }
+  void recognisesTheNotConnectedAnswer() {
+    QFETCH(QByteArray, end);
+    QFETCH(int, cut);
+    E201Codec codec;
+    const std::string stream = kNotConnected + str(end) + "12345CD000000000\r";
+    std::vector<E201Reply> replies;
+    const std::size_t at =
+        cut == 0 ? kNotConnected.size() + std::size_t(end.size()) : std::size_t(cut);
+    for (auto& r : codec.feed(std::string_view(stream).substr(0, at))) replies.push_back(r);
+    for (auto& r : codec.feed(std::string_view(stream).substr(at))) replies.push_back(r);
+    QCOMPARE(replies.size(), std::size_t(2));
+    QCOMPARE(replies[0].status, E201Status::kNotConnected);
+    QVERIFY(!replies[0].ok());
+    QCOMPARE(replies[0].line, kNotConnected);
+    QCOMPARE(replies[0].message,
+             std::string("encoder not connected (the E201 answered \"Encoder BiSS timeout "
+                         "error\": the encoder head is not answering its interface)"));
+    QVERIFY2(replies[1].ok(), replies[1].message.c_str());  // the head is back: frames again
+    QCOMPARE(E201Codec::decodeLine(kNotConnected, BissLayout{}).status, E201Status::kNotConnected);
+    // Only that text: a line that merely starts or ends like it is a bad length.
+    QCOMPARE(E201Codec::decodeLine(kNotConnected + "!", BissLayout{}).status,
+             E201Status::kBadLength);
+    QCOMPARE(E201Codec::decodeLine(kNotConnected.substr(1), BissLayout{}).status,
+             E201Status::kBadLength);
   }
 
   void angleIsPositionOverTwoToTheBitsTimes360_data() {

@@ -477,6 +477,9 @@ class TestSerialDevices : public QObject {
                              << QByteArray("partial frame");
     QTest::newRow("silence") << QByteArray() << int(EncoderPoll::Result::kNoReply)
                              << QByteArray("no reply within 50 ms");
+    QTest::newRow("not connected")
+        << QByteArray("Encoder BiSS timeout error\r") << int(EncoderPoll::Result::kNotConnected)
+        << QByteArray("encoder not connected (the E201 answered \"Encoder BiSS timeout error\"");
   }
 
   void encoderReportsBadFrames() {
@@ -491,6 +494,53 @@ class TestSerialDevices : public QObject {
     const EncoderPoll poll = encoder.poll();
     QCOMPARE(int(poll.result), result);
     QVERIFY2(contains(poll.problem, problem.constData()), poll.problem.c_str());
+  }
+
+  // The interface's answer without its encoder head, cut in two reads and ended by CR LF:
+  // recognised as such, not "got 26 characters".
+  void encoderNotConnectedInPieces() {
+    ScriptedPeer peer(0);
+    peer.setHandler([](const std::string&) {
+      return std::vector<Chunk>{{"Encoder BiSS "}, {"timeout error\r", 2}, {"\n", 2}};
+    });
+    E201Encoder encoder(encoderSettings(peer), peer.port());
+    QCOMPARE(encoder.open(), std::string());
+    for (int i = 0; i < 3; ++i) {  // each poll returns at the CR: its LF is the next poll's
+      const EncoderPoll poll = encoder.poll();
+      QCOMPARE(int(poll.result), int(EncoderPoll::Result::kNotConnected));
+      QCOMPARE(poll.problem, std::string(E201Codec::kNotConnectedMessage));
+      QVERIFY(poll.latencyMs > 0.0);
+    }
+  }
+
+  // A CR LF interface whose LF the poll does not wait for (it returns at the CR): the LF comes
+  // before the next poll (stale input, dropped) or with the next poll's bytes (an empty line).
+  // Neither is a bad frame, a partial one or a late frame, and each latency ends at its CR.
+  void lfOfCrLfArrivingLateIsNoFrame_data() {
+    QTest::addColumn<bool>("withNextReply");
+    QTest::newRow("before the next poll") << false;
+    QTest::newRow("with the next poll's reply") << true;
+  }
+  void lfOfCrLfArrivingLateIsNoFrame() {
+    QFETCH(bool, withNextReply);
+    ScriptedPeer peer(0);
+    int polls = 0;
+    peer.setHandler([&polls, withNextReply](const std::string&) -> std::vector<Chunk> {
+      const std::string line =
+          E201Codec::buildLine(2000 + std::uint64_t(++polls), false, false, BissLayout{}, "\r");
+      if (withNextReply) return {{polls == 1 ? line : "\n" + line}};
+      return {{line}, {"\n", 30}};  // the LF 30 ms after the CR
+    });
+    E201Encoder encoder(encoderSettings(peer), peer.port());
+    QCOMPARE(encoder.open(), std::string());
+    for (int i = 1; i <= 4; ++i) {
+      const EncoderPoll poll = encoder.poll();
+      QVERIFY2(poll.ok(), poll.problem.c_str());
+      QCOMPARE(poll.frame.position, std::uint64_t(2000 + i));
+      QVERIFY(!poll.late.has_value());
+      QVERIFY2(poll.latencyMs < 30.0 || withNextReply, qPrintable(QString::number(poll.latencyMs)));
+      std::this_thread::sleep_for(40ms);  // past the LF's 30 ms
+    }
   }
 
   void encoderUsesAConfiguredLayout() {
