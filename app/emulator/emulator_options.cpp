@@ -83,9 +83,14 @@ OptionsResult parseEmulatorOptions(const QStringList& arguments) {
       QStringLiteral("no-wdog-program"),
       QStringLiteral("The drive has no user program WDOG (its drive-side timeout): XQ##WDOG "
                      "fails."));
+  const QCommandLineOption lineEnd(
+      QStringLiteral("line-end"),
+      QStringLiteral("What ends the encoder's lines: cr, as the E201's data sheet gives them, or "
+                     "crlf (default cr)."),
+      QStringLiteral("cr|crlf"), QStringLiteral("cr"));
   const QCommandLineOption version(QStringLiteral("version"), QStringLiteral("Show the version."));
   parser.addOptions(
-      {help, version, plant, payload, theta0, seed, noise, echo, noWdog, fault, json});
+      {help, version, plant, payload, theta0, seed, noise, echo, noWdog, lineEnd, fault, json});
 
   OptionsResult result;
   if (!parser.parse(arguments)) {
@@ -132,6 +137,15 @@ OptionsResult parseEmulatorOptions(const QStringList& arguments) {
     error = number(parser.value(theta0), "theta0", &theta0Deg);
   if (error.empty()) error = onOff(parser.value(noise), "noise", &noiseOn);
   if (error.empty()) error = onOff(parser.value(echo), "echo", &o.echo);
+  if (error.empty()) {
+    const QString end = parser.value(lineEnd);
+    if (end == QStringLiteral("cr"))
+      o.encoderLineEnd = "\r";
+    else if (end == QStringLiteral("crlf"))
+      o.encoderLineEnd = "\r\n";
+    else
+      error = "--line-end expects cr or crlf, not '" + end.toStdString() + "'";
+  }
   if (error.empty() && parser.isSet(seed)) {
     bool ok = false;
     seedValue = parser.value(seed).toULongLong(&ok);

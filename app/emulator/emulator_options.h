@@ -1,7 +1,8 @@
 #pragma once
 // The emulator's command line (docs/emulator.md):
 //   positioner-emulator [--plant PRESET] [--payload NM] [--theta0 DEG] [--seed N]
-//     [--noise on|off] [--echo on|off] [--no-wdog-program] [--fault NAME[@SECONDS]]... [--json]
+//     [--noise on|off] [--echo on|off] [--no-wdog-program] [--line-end cr|crlf]
+//     [--fault NAME[@SECONDS]]... [--json]
 #include <QStringList>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ struct EmulatorOptions {
   // The user program WDOG is in the drive's flash (docs/serial-rig.md); --no-wdog-program: it
   // is not, XQ##WDOG fails.
   bool wdogProgram = true;
+  // What ends the encoder's lines: CR, as RLS's data sheet gives the E201's 17-byte line
+  // (E201D01_10); --line-end crlf: CR LF.
+  std::string encoderLineEnd = "\r";
 };
 
 struct OptionsResult {

@@ -1,7 +1,8 @@
 #pragma once
 // The E201-9B's side of its USB serial line: each poll byte '4' is answered with the BiSS frame
-// of the angle measured at that instant, as 16 hex digits and CR LF (E201Codec::buildLine, the
-// default BissLayout). Other bytes are ignored. The encoder faults of the FaultSet apply here.
+// of the angle measured at that instant, as 16 hex digits and the line end (E201Codec::buildLine,
+// the default BissLayout): CR alone, the 17-byte line of RLS's data sheet (E201D01_10), or CR LF
+// with --line-end crlf. Other bytes are ignored. The encoder faults of the FaultSet apply here.
 #include <cstdint>
 #include <random>
 #include <string>
@@ -15,7 +16,9 @@ namespace ps::emu {
 
 class EncoderResponder {
  public:
-  EncoderResponder(EmulatedShaft& shaft, const FaultSet& faults, std::uint64_t seed);
+  // lineEnd: what ends every line sent, "\r" (the data sheet's) or "\r\n".
+  EncoderResponder(EmulatedShaft& shaft, const FaultSet& faults, std::uint64_t seed,
+                   std::string lineEnd = "\r");
 
   [[nodiscard]] std::string feed(std::string_view bytes, double tS);
   // encoder-frozen: from now on every frame is the one measured at tS.
@@ -32,6 +35,7 @@ class EncoderResponder {
   const FaultSet& m_faults;
   BissLayout m_layout;
   std::mt19937_64 m_rng;
+  std::string m_lineEnd;
   std::string m_frozenLine;
 };
 

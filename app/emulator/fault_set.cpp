@@ -7,12 +7,13 @@
 namespace ps::emu {
 namespace {
 
-constexpr std::array<std::pair<Fault, std::string_view>, 11> kNames = {{
+constexpr std::array<std::pair<Fault, std::string_view>, 12> kNames = {{
     {Fault::kEncoderSilence, "encoder-silence"},
     {Fault::kEncoderGarbage, "encoder-garbage"},
     {Fault::kEncoderPartial, "encoder-partial"},
     {Fault::kEncoderBadCrc, "encoder-bad-crc"},
     {Fault::kEncoderFrozen, "encoder-frozen"},
+    {Fault::kEncoderDisconnected, "encoder-disconnected"},
     {Fault::kDriveSilence, "drive-silence"},
     {Fault::kDriveGarbage, "drive-garbage"},
     {Fault::kDrivePartial, "drive-partial"},

@@ -9,17 +9,18 @@
 namespace ps::emu {
 
 enum class Fault {
-  kEncoderSilence,     // no reply to '4'
-  kEncoderGarbage,     // a line of non-hex junk
-  kEncoderPartial,     // half a frame, no line end
-  kEncoderBadCrc,      // a frame with a wrong CRC
-  kEncoderFrozen,      // valid frames whose position never changes
-  kDriveSilence,       // commands heard and executed, nothing sent back
-  kDriveGarbage,       // commands executed, random bytes instead of echo and reply
-  kDrivePartial,       // echo and value without the reply's terminator
-  kDriveQueryError,    // '?' to every command (EC 21), except EC and the MO=0 safe stop
-  kDriveLatchedFault,  // the drive latches an over-current fault: motor off, MO=1 refused
-  kHangup,             // both master ends closed until "reopen"
+  kEncoderSilence,       // no reply to '4'
+  kEncoderGarbage,       // a line of non-hex junk
+  kEncoderPartial,       // half a frame, no line end
+  kEncoderBadCrc,        // a frame with a wrong CRC
+  kEncoderFrozen,        // valid frames whose position never changes
+  kEncoderDisconnected,  // "Encoder BiSS timeout error": the interface without its encoder head
+  kDriveSilence,         // commands heard and executed, nothing sent back
+  kDriveGarbage,         // commands executed, random bytes instead of echo and reply
+  kDrivePartial,         // echo and value without the reply's terminator
+  kDriveQueryError,      // '?' to every command (EC 21), except EC and the MO=0 safe stop
+  kDriveLatchedFault,    // the drive latches an over-current fault: motor off, MO=1 refused
+  kHangup,               // both master ends closed until "reopen"
 };
 
 [[nodiscard]] std::string_view faultName(Fault fault);

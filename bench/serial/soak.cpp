@@ -222,10 +222,11 @@ int runHostStalls(double seconds, int loadThreads) {
 
 int runFaultLatencies(int loadThreads) {
   const CpuLoad load(loadThreads);
-  const char* kFaults[] = {"encoder-silence",     "encoder-garbage", "encoder-partial",
-                           "encoder-bad-crc",     "encoder-frozen",  "drive-silence",
-                           "drive-garbage",       "drive-partial",   "drive-query-error",
-                           "drive-latched-fault", "hangup"};
+  // Every fault of the emulator (app/emulator/fault_set.cpp, docs/emulator.md).
+  const char* kFaults[] = {"encoder-silence",   "encoder-garbage",     "encoder-partial",
+                           "encoder-bad-crc",   "encoder-frozen",      "encoder-disconnected",
+                           "drive-silence",     "drive-garbage",       "drive-partial",
+                           "drive-query-error", "drive-latched-fault", "hangup"};
   std::printf(
       "positioner-serial-bench --faults --load %d: each fault injected during a 0.5 deg move "
       "(default fault policy); time from the injection to the rig's latched fault, and to the "

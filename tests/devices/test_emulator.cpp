@@ -91,12 +91,19 @@ QByteArray transact(PtyClient& drive, const QByteArray& command, bool echo = tru
       kReplyTimeoutMs);
 }
 
-bool endsWithLineEnd(const QByteArray& bytes) { return bytes.endsWith("\r\n"); }
+// The emulator's default line end is CR alone, as the E201's data sheet gives its line.
+bool endsWithLineEnd(const QByteArray& bytes) { return bytes.endsWith('\r'); }
+bool endsWithCrLf(const QByteArray& bytes) { return bytes.endsWith("\r\n"); }
 
 // One poll of the encoder: the raw bytes (a whole line, or what came within the timeout).
 QByteArray poll(PtyClient& encoder, int timeoutMs = kReplyTimeoutMs) {
   if (!encoder.write("4")) return {};
   return encoder.readUntil(endsWithLineEnd, timeoutMs);
+}
+// The same with `--line-end crlf`.
+QByteArray pollCrLf(PtyClient& encoder) {
+  if (!encoder.write("4")) return {};
+  return encoder.readUntil(endsWithCrLf, kReplyTimeoutMs);
 }
 
 std::optional<E201Reply> decode(const QByteArray& line) {
@@ -343,12 +350,40 @@ class TestEmulator : public QObject {
                        QString::number(theta0Deg, 'g', 17)}));
     PtyClient encoder(emu.encoderPath());
     const QByteArray line = poll(encoder);
-    QCOMPARE(line.size(), qsizetype(E201Codec::kFrameHexDigits + 2));
+    QCOMPARE(line.size(), qsizetype(E201Codec::kFrameHexDigits + 1));  // the data sheet's 17 bytes
+    QCOMPARE(encoder.readFor(kSilenceMs), QByteArray());               // and no LF after the CR
     const auto reply = decode(line);
     QVERIFY(reply.has_value());
     QVERIFY2(reply->ok(), reply->message.c_str());
     QCOMPARE(reply->frame.crcReceived, reply->frame.crcExpected);
     QVERIFY(std::abs(wrappedDeg(reply->frame.angleDeg) - theta0Deg) <= kCountDeg);
+  }
+
+  // --line-end crlf: the same frames with CR LF (18 bytes); the default and `cr` send CR alone.
+  void lineEndOption_data() {
+    QTest::addColumn<QStringList>("args");
+    QTest::addColumn<QByteArray>("end");
+    QTest::newRow("default") << QStringList{} << QByteArray("\r");
+    QTest::newRow("cr") << QStringList{"--line-end", "cr"} << QByteArray("\r");
+    QTest::newRow("crlf") << QStringList{"--line-end", "crlf"} << QByteArray("\r\n");
+  }
+  void lineEndOption() {
+    QFETCH(QStringList, args);
+    QFETCH(QByteArray, end);
+    EmulatorProcess emu;
+    QVERIFY(emu.start(args + QStringList{"--noise", "off"}));
+    PtyClient encoder(emu.encoderPath());
+    for (int i = 0; i < 3; ++i) {
+      QByteArray line = end.size() == 2 ? pollCrLf(encoder) : poll(encoder);
+      line += encoder.readFor(10);  // anything after the line end would show here
+      QCOMPARE(line.size(), qsizetype(E201Codec::kFrameHexDigits) + end.size());
+      QVERIFY2(line.endsWith(end), line.constData());
+      QCOMPARE(line.count('\n'), qsizetype(end.size() - 1));
+      const auto reply = decode(line);
+      QVERIFY(reply.has_value());
+      QVERIFY2(reply->ok(), reply->message.c_str());
+      QVERIFY(std::abs(wrappedDeg(reply->frame.angleDeg) - 0.01) <= kCountDeg);
+    }
   }
 
   void noisyFramesStayWithinACount() {
@@ -357,7 +392,7 @@ class TestEmulator : public QObject {
     PtyClient encoder(emu.encoderPath());
     QVERIFY(encoder.write(QByteArray(20, '4')));
     const QByteArray lines =
-        encoder.readUntil([](const QByteArray& b) { return b.count("\r\n") == 20; }, 2000);
+        encoder.readUntil([](const QByteArray& b) { return b.count('\r') == 20; }, 2000);
     E201Codec codec;
     const std::vector<E201Reply> replies = codec.feed(str(lines));
     QCOMPARE(replies.size(), std::size_t(20));
@@ -418,9 +453,10 @@ class TestEmulator : public QObject {
 
   void faultLinesAreAnswered_data() {
     QTest::addColumn<QString>("name");
-    for (const char* name : {"encoder-silence", "encoder-garbage", "encoder-partial",
-                             "encoder-bad-crc", "encoder-frozen", "drive-silence", "drive-garbage",
-                             "drive-partial", "drive-query-error", "drive-latched-fault", "hangup"})
+    for (const char* name :
+         {"encoder-silence", "encoder-garbage", "encoder-partial", "encoder-bad-crc",
+          "encoder-frozen", "encoder-disconnected", "drive-silence", "drive-garbage",
+          "drive-partial", "drive-query-error", "drive-latched-fault", "hangup"})
       QTest::newRow(name) << QString::fromLatin1(name);
   }
   void faultLinesAreAnswered() {
@@ -510,6 +546,33 @@ class TestEmulator : public QObject {
     const auto reply = decode(poll(encoder));
     QVERIFY(reply.has_value());
     QCOMPARE(reply->status, E201Status::kCrcMismatch);
+  }
+
+  // The E201 without its encoder head: every poll answered "Encoder BiSS timeout error" and the
+  // line end of --line-end; frames again once cleared.
+  void encoderDisconnected_data() {
+    QTest::addColumn<QString>("lineEnd");
+    QTest::newRow("cr") << QStringLiteral("cr");
+    QTest::newRow("crlf") << QStringLiteral("crlf");
+  }
+  void encoderDisconnected() {
+    QFETCH(QString, lineEnd);
+    const bool crlf = lineEnd == QStringLiteral("crlf");
+    EmulatorProcess emu;
+    QVERIFY(emu.start({QStringLiteral("--fault"), QStringLiteral("encoder-disconnected"),
+                       QStringLiteral("--line-end"), lineEnd}));
+    PtyClient encoder(emu.encoderPath());
+    for (int i = 0; i < 2; ++i) {
+      const QByteArray answer = crlf ? pollCrLf(encoder) : poll(encoder);
+      QCOMPARE(answer, QByteArray("Encoder BiSS timeout error") + (crlf ? "\r\n" : "\r"));
+      const auto reply = decode(answer);
+      QVERIFY(reply.has_value());
+      QCOMPARE(reply->status, E201Status::kNotConnected);
+    }
+    QCOMPARE(emu.command("clear encoder-disconnected").value(QStringLiteral("ok")).toBool(), true);
+    const auto frame = decode(crlf ? pollCrLf(encoder) : poll(encoder));
+    QVERIFY(frame.has_value());
+    QVERIFY2(frame->ok(), frame->message.c_str());
   }
 
   void encoderFrozen() {
@@ -679,6 +742,7 @@ class TestEmulator : public QObject {
     QTest::newRow("payload") << QStringList{"--payload", "-3"} << QStringLiteral("payload");
     QTest::newRow("noise") << QStringList{"--noise", "maybe"} << QStringLiteral("on or off");
     QTest::newRow("seed") << QStringList{"--seed", "x"} << QStringLiteral("seed");
+    QTest::newRow("line end") << QStringList{"--line-end", "lf"} << QStringLiteral("cr or crlf");
     QTest::newRow("option") << QStringList{"--warp"} << QStringLiteral("warp");
   }
   void badOptionsExitWithAMessage() {
@@ -691,6 +755,17 @@ class TestEmulator : public QObject {
     QCOMPARE(p.readAllStandardOutput(), QByteArray());
     const QString err = QString::fromUtf8(p.readAllStandardError());
     QVERIFY2(err.contains(mentions), qPrintable(err));
+  }
+
+  // --help (and so its man page) names the line-end option and every fault.
+  void helpNamesTheLineEndAndTheFaults() {
+    QProcess p;
+    p.start(QStringLiteral(POSITIONER_EMULATOR), {QStringLiteral("--help")});
+    QVERIFY(p.waitForFinished(5000));
+    QCOMPARE(p.exitCode(), 0);
+    const QString help = QString::fromUtf8(p.readAllStandardOutput());
+    for (const char* part : {"--line-end <cr|crlf>", "encoder-disconnected", "encoder-frozen"})
+      QVERIFY2(help.contains(QLatin1String(part)), part);
   }
 
   // `positioner-emulator --json &` in a shell: stdin at its end, the devices still answer.

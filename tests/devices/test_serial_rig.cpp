@@ -1,7 +1,8 @@
 // SerialRig end to end: the real QSerialPort path against build/bin/positioner-emulator (a child
 // process speaking SimplIQ and the E201 protocol on two ptys). The rig is driven from the test
 // in a 10 ms paced loop, read() then commandCurrent() as the session does; each fault is
-// injected on the emulator's stdin and must be latched within 3 periods with the motor off.
+// injected on the emulator's stdin and must be latched within its policy's bound with the motor
+// off. The encoder's line end: CR (the data sheet's, the emulator's default) and CR LF.
 #include <QJsonObject>
 #include <QtTest>
 #include <algorithm>
@@ -128,6 +129,51 @@ class TestSerialRig : public QObject {
     QVERIFY(!rig.status().driveVersion.empty());
   }
 
+  // The rig connects and runs whether the interface ends its lines with CR alone (the data
+  // sheet's 17-byte line) or with CR LF (whose LF may land in the next poll's read).
+  void runsWithEitherLineEnd_data() {
+    QTest::addColumn<QString>("lineEnd");
+    QTest::newRow("cr") << QStringLiteral("cr");
+    QTest::newRow("crlf") << QStringLiteral("crlf");
+  }
+  void runsWithEitherLineEnd() {
+    QFETCH(QString, lineEnd);
+    EmulatorProcess emu;
+    PS_START_EMULATOR(emu, "--noise", "off", "--line-end", lineEnd);
+    SerialRig rig(looseSettings(emu));
+    QCOMPARE(rig.connect(), std::string());
+    QCOMPARE(rig.enable(), std::string());
+    PacedLoop loop(rig);
+    loop.control = [](const RigReading&) { return 1.5; };
+    loop.run(40);
+    QVERIFY2(rig.state() == RigState::kEnabled, rig.faultText().c_str());
+    QVERIFY2(loop.encoderMs.size() >= 30, qPrintable(QString::number(loop.encoderMs.size())));
+    QCOMPARE(rig.status().encoderProblem, std::string());
+    QVERIFY(loop.last->omegaMeasDegS > 0.0);
+    rig.disable();
+    const auto atRest = rig.read();
+    QVERIFY(atRest.has_value());
+    PS_NEAR(atRest->thetaMeasDeg, emu.state().value("theta_true_deg").toDouble(), kCountDeg);
+  }
+
+  // An E201 whose encoder head does not answer: the connect is refused with what it said, not
+  // "no valid frame … got 26 characters".
+  void connectRefusedWhenTheEncoderIsNotConnected() {
+    EmulatorProcess emu;
+    PS_START_EMULATOR(emu, "--noise", "off", "--fault", "encoder-disconnected");
+    SerialRig rig(looseSettings(emu));
+    const std::string why = rig.connect();
+    QCOMPARE(why,
+             "encoder not connected (the E201 answered \"Encoder BiSS timeout error\": the "
+             "encoder head is not answering its interface) on " +
+                 emu.encoderPath().toStdString());
+    QCOMPARE(rig.state(), RigState::kDisconnected);
+    QVERIFY(!rig.status().encoderOpen);
+    QCOMPARE(emu.state().value("motor_on").toBool(), false);
+    QVERIFY(emu.command("clear encoder-disconnected").value("ok").toBool());
+    QCOMPARE(rig.connect(), std::string());  // the head back: connected
+  }
+
   void neverMovesWithoutEnable() {
     EmulatorProcess emu;
     PS_START_EMULATOR(emu, "--noise", "off");
@@ -243,6 +289,12 @@ class TestSerialRig : public QObject {
     QTest::newRow("encoder bad CRC")
         << QByteArray("encoder-bad-crc") << QByteArray("encoder") << QByteArray("CRC mismatch")
         << bad << QByteArray("bad_frame");
+    QTest::newRow("encoder disconnected")
+        << QByteArray("encoder-disconnected") << QByteArray("encoder")
+        << QByteArray(
+               "encoder not connected (the E201 answered \"Encoder BiSS timeout error\": "
+               "the encoder head is not answering its interface)")
+        << bad << QByteArray("not_connected");
     QTest::newRow("encoder frozen") << QByteArray("encoder-frozen") << QByteArray("encoder")
                                     << QByteArray("position frozen") << 3 << QByteArray("frozen");
     QTest::newRow("drive silence")
@@ -299,6 +351,7 @@ class TestSerialRig : public QObject {
     const std::string path =
         (device == "drive" ? emu.drivePath() : emu.encoderPath()).toStdString();
     QVERIFY2(contains(text, " on " + path), text.c_str());
+    if (kind == "not_connected") QCOMPARE(text, words.toStdString() + " on " + path);  // all of it
     // The record: the device that failed and the kind from where it was detected.
     const std::optional<ps::RigFault> record = rig.fault();
     QVERIFY(record);
