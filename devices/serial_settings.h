@@ -1,8 +1,8 @@
 #pragma once
 // Settings of the serial rig (docs/architecture.md, The real rig): the two ports, their line
 // settings and the time budgets of one control period. Defaults: Table I for the drive (57600 8N1,
-// 1000 ms set-up reply timeout), Table II for the encoder (2,000,000 baud, the E201's USB virtual
-// port).
+// 1000 ms set-up reply timeout), Table II for the encoder (2,000,000 baud; the E201 is a USB CDC
+// device that ignores it, its 2 MHz being the BiSS clock to the encoder head, docs/emulator.md).
 //
 // One 10 ms period over the serial path: read() polls the encoder (≤ encoder.replyTimeoutMs)
 // and commandCurrent() writes TC plus one monitoring query and waits for their replies
@@ -41,7 +41,7 @@ struct DrivePortSettings {
 
 struct EncoderPortSettings {
   std::string path;
-  int baudRate = 2000000;  // Table II; a USB virtual port (and a pty) accepts and ignores it
+  int baudRate = 2000000;  // Table II; the E201's USB CDC port (and a pty) accepts and ignores it
   int replyTimeoutMs = 3;  // one poll: '4' written → the line's end
   // Polls in a row without a frame, before the rig faults; a frame that missed its poll's
   // timeout but arrives before the next poll is late, not missing: used (when the next poll

@@ -51,7 +51,10 @@ void addIdentifyOptions(QCommandLineParser& parser) {
       {"drive-port", "--rig serial: the ELMO drive's port, e.g. /dev/ttyUSB0, /dev/pts/3.", "path"},
       {"encoder-port", "--rig serial: the E201 encoder's port, e.g. /dev/ttyACM0.", "path"},
       {"drive-baud", "--rig serial: the drive's baud rate (default 57600, Table I).", "n"},
-      {"encoder-baud", "--rig serial: the encoder's baud rate (default 2000000, Table II).", "n"},
+      {"encoder-baud",
+       "--rig serial: the encoder's baud rate (default 2000000, Table II; ignored by "
+       "the E201, a USB CDC device).",
+       "n"},
       {"watchdog-periods", "--rig serial: motor off when the loop is silent this long (5).", "n"},
       {"encoder-bad-polls",
        "--rig serial: encoder polls in a row with no frame, not even a late one, before the rig "

@@ -37,7 +37,9 @@ constexpr OptionSpec kRunOptions[] = {
     {"drive-port", "path", "--rig serial: the ELMO drive's port, e.g. /dev/ttyUSB0, /dev/pts/3."},
     {"encoder-port", "path", "--rig serial: the E201 encoder's port, e.g. /dev/ttyACM0."},
     {"drive-baud", "n", "--rig serial: the drive's baud rate (default 57600, Table I)."},
-    {"encoder-baud", "n", "--rig serial: the encoder's baud rate (default 2000000, Table II)."},
+    {"encoder-baud", "n",
+     "--rig serial: the encoder's baud rate (default 2000000, Table II; ignored by the "
+     "E201, a USB CDC device)."},
     {"watchdog-periods", "n", "--rig serial: motor off when the loop is silent this long (5)."},
     {"encoder-bad-polls", "n",
      "--rig serial: encoder polls in a row with no frame, not even a late one, before the rig "
