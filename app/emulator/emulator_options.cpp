@@ -139,11 +139,8 @@ OptionsResult parseEmulatorOptions(const QStringList& arguments) {
   if (error.empty()) error = onOff(parser.value(echo), "echo", &o.echo);
   if (error.empty()) {
     const QString end = parser.value(lineEnd);
-    if (end == QStringLiteral("cr"))
-      o.encoderLineEnd = "\r";
-    else if (end == QStringLiteral("crlf"))
-      o.encoderLineEnd = "\r\n";
-    else
+    o.encoderCrLf = end == QStringLiteral("crlf");
+    if (!o.encoderCrLf && end != QStringLiteral("cr"))
       error = "--line-end expects cr or crlf, not '" + end.toStdString() + "'";
   }
   if (error.empty() && parser.isSet(seed)) {

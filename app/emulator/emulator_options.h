@@ -27,7 +27,7 @@ struct EmulatorOptions {
   bool wdogProgram = true;
   // What ends the encoder's lines: CR, as RLS's data sheet gives the E201's 17-byte line
   // (E201D01_10); --line-end crlf: CR LF.
-  std::string encoderLineEnd = "\r";
+  bool encoderCrLf = false;
 };
 
 struct OptionsResult {
