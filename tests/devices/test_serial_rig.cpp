@@ -96,15 +96,15 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-// A noise-free emulator, a rig connected to it and enabled, and a paced loop commanding
-// `currentA`: declares emu, rig and loop in the calling test.
-#define START_ENABLED_RIG(currentA)         \
-  EmulatorProcess emu;                      \
-  PS_START_EMULATOR(emu, "--noise", "off"); \
-  SerialRig rig(looseSettings(emu));        \
-  QCOMPARE(rig.connect(), std::string());   \
-  QCOMPARE(rig.enable(), std::string());    \
-  PacedLoop loop(rig);                      \
+// A noise-free emulator (given further options, if any), a rig connected to it and enabled, and
+// a paced loop commanding `currentA`: declares emu, rig and loop in the calling test.
+#define START_ENABLED_RIG(currentA, ...)                               \
+  EmulatorProcess emu;                                                 \
+  PS_START_EMULATOR(emu, "--noise", "off" __VA_OPT__(, ) __VA_ARGS__); \
+  SerialRig rig(looseSettings(emu));                                   \
+  QCOMPARE(rig.connect(), std::string());                              \
+  QCOMPARE(rig.enable(), std::string());                               \
+  PacedLoop loop(rig);                                                 \
   loop.control = [](const RigReading&) { return (currentA); }
 
 }  // namespace
@@ -138,13 +138,7 @@ class TestSerialRig : public QObject {
   }
   void runsWithEitherLineEnd() {
     QFETCH(QString, lineEnd);
-    EmulatorProcess emu;
-    PS_START_EMULATOR(emu, "--noise", "off", "--line-end", lineEnd);
-    SerialRig rig(looseSettings(emu));
-    QCOMPARE(rig.connect(), std::string());
-    QCOMPARE(rig.enable(), std::string());
-    PacedLoop loop(rig);
-    loop.control = [](const RigReading&) { return 1.5; };
+    START_ENABLED_RIG(1.5, "--line-end", lineEnd);
     loop.run(40);
     QVERIFY2(rig.state() == RigState::kEnabled, rig.faultText().c_str());
     QVERIFY2(loop.encoderMs.size() >= 30, qPrintable(QString::number(loop.encoderMs.size())));
