@@ -9,9 +9,8 @@
 // CR LF that arrives with the next read is an empty line, skipped (docs/serial-rig.md). With no
 // encoder head on its BiSS side the interface answers the line "Encoder BiSS timeout error"
 // instead (the data sheet): E201Status::kNotConnected. The frame is read most significant bit
-// first. Bit layout and polarity are not documented by
-// the interface itself; the defaults below follow third-party code and must be checked on the
-// rig (they are all configurable):
+// first. Bit layout and polarity are not documented by the interface itself; the defaults below
+// follow third-party code and must be checked on the rig (they are all configurable):
 //  - a public Python test platform for the E201 (e201_test_platform, class E201B,
 //    parse_position) reads the frame left-aligned as [multiturn | single-turn position | status |
 //    CRC] from bit 63 down, the CRC being the BiSS 6-bit CRC (0x43) sent inverted and covering
