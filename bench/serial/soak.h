@@ -10,7 +10,8 @@ namespace ps::bench {
 // loosest: the widest bounds the settings accept, to measure the tails the defaults must exceed.
 int runSoak(double minutes, int loadThreads, bool loosest);
 int runFaultLatencies(int loadThreads);
-// Only the host-stall probe (devices/host_stall_monitor.h) for `seconds`: what the machine itself loses.
+// Only the host-stall probe (devices/host_stall_monitor.h) for `seconds`: what the machine itself
+// loses.
 int runHostStalls(double seconds, int loadThreads);
 
 }  // namespace ps::bench
