@@ -116,7 +116,8 @@ std::string describeStalls(const HostStallMonitor& monitor) {
                 static_cast<unsigned long long>(counts[0]),
                 static_cast<unsigned long long>(counts[1]),
                 static_cast<unsigned long long>(counts[2]));
-  return text + tail;
+  const std::string problem = monitor.setupProblem();
+  return text + tail + (problem.empty() ? "" : " (" + problem + ")");
 }
 
 }  // namespace ps

@@ -28,6 +28,10 @@ class HostStallMonitor {
   };
   static constexpr double kRecordedMs = 5.0;       // shorter delays are not stalls
   static constexpr std::size_t kKeptStalls = 512;  // the latest; older ones only in the counts
+  // A silence fault looks back this far for a stall (longer than the widest fault bound, 9
+  // periods, plus a stall) and names one of at least two periods.
+  static constexpr std::chrono::milliseconds kFaultLookback{150};
+  static constexpr double kNamedStallMs = 20.0;
 
   HostStallMonitor();
   ~HostStallMonitor();
@@ -59,7 +63,8 @@ class HostStallMonitor {
   std::vector<std::jthread> m_threads;  // last: stopped and joined before the rest goes
 };
 
-// "CPU 0 longest 23.0 ms, CPU 1 longest 4.1 ms; stalls >= 5 ms: 6, >= 20 ms: 1, >= 40 ms: 0".
+// "CPU 0 longest 23.0 ms, CPU 1 longest 4.1 ms; stalls >= 5 ms: 6, >= 20 ms: 1, >= 40 ms: 0",
+// followed by " (…)" with setupProblem() when the probes lack their CPU or priority.
 std::string describeStalls(const HostStallMonitor& monitor);
 
 }  // namespace ps

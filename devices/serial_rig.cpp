@@ -17,11 +17,6 @@ namespace {
 
 using Ms = std::chrono::duration<double, std::milli>;
 
-// A silence fault looks back this far for a stall of the host (longer than the widest bound,
-// 9 periods, plus a stall) and names one of at least kNamedStallMs: two periods.
-constexpr auto kStallLookback = std::chrono::milliseconds(150);
-constexpr double kNamedStallMs = 20.0;
-
 bool isSilence(const std::string& kind) {
   return kind == "no_reply" || kind == "partial" || kind == "watchdog" || kind == "timeout";
 }
@@ -210,12 +205,15 @@ void SerialRig::latchFault(std::string device, std::string kind, std::string tex
       kind = "timeout";
     }
   }
-  m_faultHostStallMs = std::numeric_limits<double>::quiet_NaN();  // not measured
-  if (!isSilence(kind)) m_faultHostStallMs = 0.0;
-  if (m_hostStalls && m_hostStalls->seesCpuStalls() && isSilence(kind)) {
+  // rig_fault.h: 0 for a fault that is no silence; NaN where the monitor cannot see CPU stalls.
+  m_faultHostStallMs = 0.0;
+  if (isSilence(kind)) {
     const auto now = HostStallMonitor::Clock::now();
-    m_faultHostStallMs = m_hostStalls->longestStallMsIn(now - kStallLookback, now);
-    if (m_faultHostStallMs >= kNamedStallMs)
+    m_faultHostStallMs =
+        m_hostStalls && m_hostStalls->seesCpuStalls()
+            ? m_hostStalls->longestStallMsIn(now - HostStallMonitor::kFaultLookback, now)
+            : std::numeric_limits<double>::quiet_NaN();
+    if (m_faultHostStallMs >= HostStallMonitor::kNamedStallMs)
       text += "; just before, this PC's own CPU stopped for " +
               std::to_string(std::lround(m_faultHostStallMs)) +
               " ms (host-stall monitor): the silence may be the PC's, not the device's";

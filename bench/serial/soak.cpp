@@ -134,15 +134,15 @@ int runSoak(double minutes, int loadThreads, bool loosest) {
         const auto now = HostStallMonitor::Clock::now();
         std::printf("  loop woke %.1f ms late at %.1f s (host stall %.1f ms)\n", ms,
                     static_cast<double>(clock.elapsed()) / 1000.0,
-                    stalls.longestStallMsIn(now - std::chrono::milliseconds(150), now));
+                    stalls.longestStallMsIn(now - HostStallMonitor::kFaultLookback, now));
       }
     }
     status = session.status();
     if (status.rigState == RigState::kFaulted) {
       ++falseTrips;
       const auto now = HostStallMonitor::Clock::now();
-      const double stallMs = stalls.longestStallMsIn(now - std::chrono::milliseconds(150), now);
-      if (stallMs >= 20.0) ++tripsInHostStalls;
+      const double stallMs = stalls.longestStallMsIn(now - HostStallMonitor::kFaultLookback, now);
+      if (stallMs >= HostStallMonitor::kNamedStallMs) ++tripsInHostStalls;
       std::printf(
           "  false trip %d at %.1f s: %s (longest host stall in the 150 ms before: "
           "%.1f ms)\n",
@@ -195,8 +195,7 @@ int runSoak(double minutes, int loadThreads, bool loosest) {
               lateCount(status, "drive", ", longest silence"),
               lateCount(status, "encoder", "longest gap"),
               lateCount(status, "drive", "loop longest silence"));
-  std::printf("  host stalls seen at SCHED_FIFO 99: %s%s\n", describeStalls(stalls).c_str(),
-              stalls.setupProblem().empty() ? "" : (" (" + stalls.setupProblem() + ")").c_str());
+  std::printf("  host stalls seen at SCHED_FIFO 99: %s\n", describeStalls(stalls).c_str());
   std::printf("  false trips within 150 ms after a host stall of >= 20 ms: %d of %d\n",
               tripsInHostStalls, falseTrips);
   return falseTrips == 0 ? 0 : 1;
@@ -209,14 +208,13 @@ int runHostStalls(double seconds, int loadThreads) {
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   std::printf(
       "positioner-serial-bench --host-stalls %.0f --load %d: one SCHED_FIFO 99 thread "
-      "per CPU waking every 1 ms, %d busy threads beside; load average %.1f\n",
+      "per CPU waking every 2 ms, %d busy threads beside; load average %.1f\n",
       seconds, loadThreads, loadThreads, loadAverage());
   for (const HostStallMonitor::Stall& s : stalls.recentStalls())
     if (s.lateMs >= 20.0)
       std::printf("  CPU %d stalled %.1f ms, ending at %.3f s\n", s.cpu, s.lateMs,
                   std::chrono::duration<double>(s.woke - start).count());
-  std::printf("  %s%s\n", describeStalls(stalls).c_str(),
-              stalls.setupProblem().empty() ? "" : (" (" + stalls.setupProblem() + ")").c_str());
+  std::printf("  %s\n", describeStalls(stalls).c_str());
   return 0;
 }
 

@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "devices/formats/csv_read.h"
+#include "devices/host_stall_monitor.h"
 #include "emulator_support.h"
 #include "process_support.h"
 #include "test_support.h"
@@ -193,7 +194,10 @@ void TestCliSerial::switchingPidFollowsTheSimulatedRigOverTheSerialPath() {
                              60000);
     const QJsonObject fault =
         QJsonDocument::fromJson(r.out.toUtf8()).object().value("fault").toObject();
-    if (r.exitCode != 1 || fault.value("host_stall_ms").toDouble() < 20.0 || hostStalls == 3) break;
+    if (r.exitCode != 1 ||
+        fault.value("host_stall_ms").toDouble() < ps::HostStallMonitor::kNamedStallMs ||
+        hostStalls == 3)
+      break;
     qInfo("run again after a host stall: %s", qPrintable(r.err.trimmed()));
     emu.stop();
   }
