@@ -192,12 +192,11 @@ void LoopWorker::engageEmergencyStop() {
   const bool wasLatched = m_latched;
   m_latched = true;
   m_channel->emergencyStopLatched.store(true, std::memory_order_release);
-  finishRun(QStringLiteral("emergency stop"),
-            RunFault{QStringLiteral("host"), QStringLiteral("estop"),
-                     QStringLiteral("emergency stop: current zero, motor off"), 0.0});
+  const RunFault stop{QStringLiteral("host"), QStringLiteral("estop"),
+                      QStringLiteral("emergency stop: current zero, motor off"), 0.0};
+  finishRun(QStringLiteral("emergency stop"), stop);
   halt(QStringLiteral("emergency stop"), true);
-  m_liveLog.appendEvent(QStringLiteral("estop host: emergency stop: current zero, motor off"));
-  flushLiveLogNow();
+  logFaultAndFlush(stop);
   if (!wasLatched)
     say("warning", QStringLiteral("emergency stop: current zero, motor off; latched until reset"));
 }
@@ -211,19 +210,15 @@ void LoopWorker::watchRigState() {
       state == RigState::kFaulted ? QString::fromStdString(m_rig->faultText()) : QString();
   if (state == RigState::kFaulted) {
     const std::optional<RigFault> fault = m_rig->fault();
-    finishRun(
-        QStringLiteral("fault: ") + m_faultText,
+    const RunFault record =
         fault ? RunFault{QString::fromStdString(fault->device), QString::fromStdString(fault->kind),
                          m_faultText, 0.0, fault->hostStallMs}
-              : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0});
+              : RunFault{QStringLiteral("rig"), QStringLiteral("fault"), m_faultText, 0.0};
+    finishRun(QStringLiteral("fault: ") + m_faultText, record);
     halt(QStringLiteral("fault: ") + m_faultText);
     m_rig->disable();
     say("error", QStringLiteral("rig fault: ") + m_faultText);
-    m_liveLog.appendEvent(QStringLiteral("fault %1 %2: %3")
-                              .arg(fault ? QString::fromStdString(fault->device) : "rig",
-                                   fault ? QString::fromStdString(fault->kind) : "fault",
-                                   m_faultText));
-    flushLiveLogNow();  // every row up to the fault on disk, not within the next second
+    logFaultAndFlush(record);
   } else if (previous == RigState::kEnabled) {
     finishRun(QStringLiteral("motor disabled"));
     halt(QStringLiteral("motor disabled"));

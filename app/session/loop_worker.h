@@ -74,7 +74,8 @@ class LoopWorker : public QObject {
   void handle(const live::SweepStarted& event);
   void handle(live::SweepEnded& event);  // its points move on
   void finishRun(const QString& reason, std::optional<RunFault> fault = {});
-  void flushLiveLogNow();
+  // The fault (or the e-stop) as an event line of the live log, and everything written out.
+  void logFaultAndFlush(const RunFault& fault);
   void openLiveLog();
   [[nodiscard]] Scenario activeScenario() const;
   // Whether the live log's header would read the same with either controller.

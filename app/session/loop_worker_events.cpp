@@ -160,7 +160,10 @@ void LoopWorker::finishRun(const QString& reason, std::optional<RunFault> fault)
   if (SessionRunPtr run = m_run.finish(reason, std::move(fault))) emit runFinished(std::move(run));
 }
 
-void LoopWorker::flushLiveLogNow() {
+void LoopWorker::logFaultAndFlush(const RunFault& fault) {
+  m_liveLog.appendEvent(
+      QStringLiteral("fault %1 %2: %3").arg(fault.device, fault.kind, fault.message));
+  // Every row up to the fault on disk, not within the next half second.
   if (const QString why = m_liveLog.flush(); !why.isEmpty()) say("warning", why);
 }
 
