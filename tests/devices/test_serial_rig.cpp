@@ -145,7 +145,10 @@ class TestSerialRig : public QObject {
     QCOMPARE(rig.status().encoderProblem, std::string());
     QVERIFY(loop.last->omegaMeasDegS > 0.0);
     rig.disable();
-    const auto atRest = rig.read();
+    // One poll may miss its 3 ms budget on a loaded machine (the rig tolerates
+    // encoder.maxBadPolls of them): the frame at rest is the first of a few polls that brings one.
+    std::optional<RigReading> atRest;
+    for (int poll = 0; poll < 3 && !atRest; ++poll) atRest = rig.read();
     QVERIFY(atRest.has_value());
     PS_NEAR(atRest->thetaMeasDeg, emu.state().value("theta_true_deg").toDouble(), kCountDeg);
   }
@@ -234,7 +237,10 @@ class TestSerialRig : public QObject {
     PS_NEAR(loop.last->driveCurrentA, 1.5, 1e-9);  // the drive's IQ
     rig.disable();  // the brake holds the shaft: reading and truth at rest
     QCOMPARE(emu.state().value("motor_on").toBool(), false);
-    const auto atRest = rig.read();
+    // One poll may miss its 3 ms budget on a loaded machine (the rig tolerates
+    // encoder.maxBadPolls of them): the frame at rest is the first of a few polls that brings one.
+    std::optional<RigReading> atRest;
+    for (int poll = 0; poll < 3 && !atRest; ++poll) atRest = rig.read();
     QVERIFY(atRest.has_value());
     const double trueDeg = emu.state().value("theta_true_deg").toDouble();
     PS_NEAR(atRest->thetaMeasDeg, trueDeg, kCountDeg);
